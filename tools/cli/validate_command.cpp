@@ -3,8 +3,7 @@
 #include <string>
 
 #include "tools/cli/commands.hpp"
-#include "sim/trajectory.hpp"
-#include "tools/scenario/loader.hpp"
+#include "tools/scenario/simulation.hpp"
 #include "tools/scenario/summary.hpp"
 
 namespace afrlio::tools {
@@ -15,15 +14,10 @@ void register_validate(CLI::App& app, CommandResult& result) {
   cmd->add_option("scenario", *file, "Scenario YAML file")->required();
   cmd->callback([file, &result] {
     try {
-      const Scenario s = load_scenario(*file);
-      // The trajectory's own errors (an impossible turn) are scenario errors as well.
-      std::unique_ptr<sim::Trajectory> trajectory;
-      try {
-        trajectory = std::make_unique<sim::Trajectory>(s.trajectory);
-      } catch (const std::invalid_argument& e) {
-        throw ScenarioError(s.file.string() + ": trajectory: " + e.what());
-      }
-      std::cout << summarize(s, trajectory->length(), trajectory->duration());
+      // Builds the world and the trajectory too: their errors (overlapping tunnels, broken
+      // meshes, impossible turns) are scenario errors as well.
+      const Simulation sim = load_simulation(*file);
+      std::cout << summarize(sim.scenario, sim.trajectory->length(), sim.trajectory->duration());
       result.exit_code = kExitOk;
     } catch (const ScenarioError& e) {
       std::cerr << e.what() << "\n";

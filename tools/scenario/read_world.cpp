@@ -85,9 +85,10 @@ sim::WorldConfig read_world(const YamlReader& w, const std::filesystem::path& di
   }
   for (const auto& t : w.list("tunnels")) {
     // Extensions: feature (none | pillars | niches | lamps, default none: a plain tunnel),
-    // feature_spacing (m, default 20), material keys (default concrete, specular for radar).
-    t.expect_keys({"from", "to", "width", "height", "feature", "feature_spacing", "reflectivity",
-                   "rcs", "specular"});
+    // feature_spacing (m, default 20), wall_thickness (m, default 0.5), material keys (default
+    // concrete, specular for radar).
+    t.expect_keys({"from", "to", "width", "height", "feature", "feature_spacing", "wall_thickness",
+                   "reflectivity", "rcs", "specular"});
     sim::TunnelConfig tunnel;
     tunnel.from = t.vec2("from");
     tunnel.to = t.vec2("to");
@@ -100,6 +101,7 @@ sim::WorldConfig read_world(const YamlReader& w, const std::filesystem::path& di
                      : f == "lamps"  ? sim::TunnelFeature::kLamps
                                      : sim::TunnelFeature::kNone;
     tunnel.feature_spacing = t.positive("feature_spacing", tunnel.feature_spacing);
+    tunnel.wall_thickness = t.positive("wall_thickness", tunnel.wall_thickness);
     tunnel.material = read_material(t, tunnel.material);
     world.tunnels.push_back(tunnel);
   }

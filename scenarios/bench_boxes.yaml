@@ -1,0 +1,369 @@
+name: bench_boxes
+description: "Ray-casting benchmark: a city grid of 312 static boxes (blocks and kiosks) along a boulevard with building, car and pedestrian meshes, poles, two actors and a smoke cloud. Used by `afrlio bench rays`."
+duration: 120
+seed: 4
+
+world:
+  ground: {size: [400, 300]}
+  boxes:
+    - {center: [-187.5, -97.5, 1.5], size: [6, 5, 3], yaw_deg: 0, reflectivity: 0.3}
+    - {center: [-187.5, -82.5, 6.75], size: [9, 6, 13.5], yaw_deg: 15, reflectivity: 0.5}
+    - {center: [-187.5, -67.5, 5.25], size: [7, 7, 10.5], yaw_deg: 30, reflectivity: 0.7}
+    - {center: [-187.5, -52.5, 3.75], size: [10, 8, 7.5], yaw_deg: 10, reflectivity: 0.4}
+    - {center: [-187.5, -37.5, 2.25], size: [8, 5, 4.5], yaw_deg: 25, reflectivity: 0.6}
+    - {center: [-187.5, -22.5, 7.5], size: [6, 6, 15], yaw_deg: 5, reflectivity: 0.3}
+    - {center: [-187.5, 22.5, 3], size: [10, 5, 6], yaw_deg: 15, reflectivity: 0.4}
+    - {center: [-187.5, 37.5, 1.5], size: [8, 6, 3], yaw_deg: 30, reflectivity: 0.6}
+    - {center: [-187.5, 52.5, 6.75], size: [6, 7, 13.5], yaw_deg: 10, reflectivity: 0.3}
+    - {center: [-187.5, 67.5, 5.25], size: [9, 8, 10.5], yaw_deg: 25, reflectivity: 0.5}
+    - {center: [-187.5, 82.5, 3.75], size: [7, 5, 7.5], yaw_deg: 5, reflectivity: 0.7}
+    - {center: [-187.5, 97.5, 2.25], size: [10, 6, 4.5], yaw_deg: 20, reflectivity: 0.4}
+    - {center: [-172.5, -97.5, 3], size: [8, 8, 6], yaw_deg: 30, reflectivity: 0.4}
+    - {center: [-172.5, -82.5, 1.5], size: [6, 5, 3], yaw_deg: 10, reflectivity: 0.6}
+    - {center: [-172.5, -67.5, 6.75], size: [9, 6, 13.5], yaw_deg: 25, reflectivity: 0.3}
+    - {center: [-172.5, -52.5, 5.25], size: [7, 7, 10.5], yaw_deg: 5, reflectivity: 0.5}
+    - {center: [-172.5, -37.5, 3.75], size: [10, 8, 7.5], yaw_deg: 20, reflectivity: 0.7}
+    - {center: [-172.5, -22.5, 2.25], size: [8, 5, 4.5], yaw_deg: 0, reflectivity: 0.4}
+    - {center: [-172.5, 22.5, 4.5], size: [7, 8, 9], yaw_deg: 10, reflectivity: 0.5}
+    - {center: [-172.5, 37.5, 3], size: [10, 5, 6], yaw_deg: 25, reflectivity: 0.7}
+    - {center: [-172.5, 52.5, 1.5], size: [8, 6, 3], yaw_deg: 5, reflectivity: 0.4}
+    - {center: [-172.5, 67.5, 6.75], size: [6, 7, 13.5], yaw_deg: 20, reflectivity: 0.6}
+    - {center: [-172.5, 82.5, 5.25], size: [9, 8, 10.5], yaw_deg: 0, reflectivity: 0.3}
+    - {center: [-172.5, 97.5, 3.75], size: [7, 5, 7.5], yaw_deg: 15, reflectivity: 0.5}
+    - {center: [-157.5, -97.5, 4.5], size: [10, 7, 9], yaw_deg: 25, reflectivity: 0.5}
+    - {center: [-157.5, -82.5, 3], size: [8, 8, 6], yaw_deg: 5, reflectivity: 0.7}
+    - {center: [-157.5, -67.5, 1.5], size: [6, 5, 3], yaw_deg: 20, reflectivity: 0.4}
+    - {center: [-157.5, -52.5, 6.75], size: [9, 6, 13.5], yaw_deg: 0, reflectivity: 0.6}
+    - {center: [-157.5, -37.5, 5.25], size: [7, 7, 10.5], yaw_deg: 15, reflectivity: 0.3}
+    - {center: [-157.5, -22.5, 3.75], size: [10, 8, 7.5], yaw_deg: 30, reflectivity: 0.5}
+    - {center: [-157.5, 22.5, 6], size: [9, 7, 12], yaw_deg: 5, reflectivity: 0.6}
+    - {center: [-157.5, 37.5, 4.5], size: [7, 8, 9], yaw_deg: 20, reflectivity: 0.3}
+    - {center: [-157.5, 52.5, 3], size: [10, 5, 6], yaw_deg: 0, reflectivity: 0.5}
+    - {center: [-157.5, 67.5, 1.5], size: [8, 6, 3], yaw_deg: 15, reflectivity: 0.7}
+    - {center: [-157.5, 82.5, 6.75], size: [6, 7, 13.5], yaw_deg: 30, reflectivity: 0.4}
+    - {center: [-157.5, 97.5, 5.25], size: [9, 8, 10.5], yaw_deg: 10, reflectivity: 0.6}
+    - {center: [-142.5, -97.5, 6], size: [7, 6, 12], yaw_deg: 20, reflectivity: 0.6}
+    - {center: [-142.5, -82.5, 4.5], size: [10, 7, 9], yaw_deg: 0, reflectivity: 0.3}
+    - {center: [-142.5, -67.5, 3], size: [8, 8, 6], yaw_deg: 15, reflectivity: 0.5}
+    - {center: [-142.5, -52.5, 1.5], size: [6, 5, 3], yaw_deg: 30, reflectivity: 0.7}
+    - {center: [-142.5, -37.5, 6.75], size: [9, 6, 13.5], yaw_deg: 10, reflectivity: 0.4}
+    - {center: [-142.5, -22.5, 5.25], size: [7, 7, 10.5], yaw_deg: 25, reflectivity: 0.6}
+    - {center: [-142.5, 22.5, 7.5], size: [6, 6, 15], yaw_deg: 0, reflectivity: 0.7}
+    - {center: [-142.5, 37.5, 6], size: [9, 7, 12], yaw_deg: 15, reflectivity: 0.4}
+    - {center: [-142.5, 52.5, 4.5], size: [7, 8, 9], yaw_deg: 30, reflectivity: 0.6}
+    - {center: [-142.5, 67.5, 3], size: [10, 5, 6], yaw_deg: 10, reflectivity: 0.3}
+    - {center: [-142.5, 82.5, 1.5], size: [8, 6, 3], yaw_deg: 25, reflectivity: 0.5}
+    - {center: [-142.5, 97.5, 6.75], size: [6, 7, 13.5], yaw_deg: 5, reflectivity: 0.7}
+    - {center: [-127.5, -97.5, 7.5], size: [9, 5, 15], yaw_deg: 15, reflectivity: 0.7}
+    - {center: [-127.5, -82.5, 6], size: [7, 6, 12], yaw_deg: 30, reflectivity: 0.4}
+    - {center: [-127.5, -67.5, 4.5], size: [10, 7, 9], yaw_deg: 10, reflectivity: 0.6}
+    - {center: [-127.5, -52.5, 3], size: [8, 8, 6], yaw_deg: 25, reflectivity: 0.3}
+    - {center: [-127.5, -37.5, 1.5], size: [6, 5, 3], yaw_deg: 5, reflectivity: 0.5}
+    - {center: [-127.5, -22.5, 6.75], size: [9, 6, 13.5], yaw_deg: 20, reflectivity: 0.7}
+    - {center: [-127.5, 22.5, 2.25], size: [8, 5, 4.5], yaw_deg: 30, reflectivity: 0.3}
+    - {center: [-127.5, 37.5, 7.5], size: [6, 6, 15], yaw_deg: 10, reflectivity: 0.5}
+    - {center: [-127.5, 52.5, 6], size: [9, 7, 12], yaw_deg: 25, reflectivity: 0.7}
+    - {center: [-127.5, 67.5, 4.5], size: [7, 8, 9], yaw_deg: 5, reflectivity: 0.4}
+    - {center: [-127.5, 82.5, 3], size: [10, 5, 6], yaw_deg: 20, reflectivity: 0.6}
+    - {center: [-127.5, 97.5, 1.5], size: [8, 6, 3], yaw_deg: 0, reflectivity: 0.3}
+    - {center: [-112.5, -97.5, 2.25], size: [6, 8, 4.5], yaw_deg: 10, reflectivity: 0.3}
+    - {center: [-112.5, -82.5, 7.5], size: [9, 5, 15], yaw_deg: 25, reflectivity: 0.5}
+    - {center: [-112.5, -67.5, 6], size: [7, 6, 12], yaw_deg: 5, reflectivity: 0.7}
+    - {center: [-112.5, -52.5, 4.5], size: [10, 7, 9], yaw_deg: 20, reflectivity: 0.4}
+    - {center: [-112.5, -37.5, 3], size: [8, 8, 6], yaw_deg: 0, reflectivity: 0.6}
+    - {center: [-112.5, -22.5, 1.5], size: [6, 5, 3], yaw_deg: 15, reflectivity: 0.3}
+    - {center: [-112.5, 22.5, 3.75], size: [10, 8, 7.5], yaw_deg: 25, reflectivity: 0.4}
+    - {center: [-112.5, 37.5, 2.25], size: [8, 5, 4.5], yaw_deg: 5, reflectivity: 0.6}
+    - {center: [-112.5, 52.5, 7.5], size: [6, 6, 15], yaw_deg: 20, reflectivity: 0.3}
+    - {center: [-112.5, 67.5, 6], size: [9, 7, 12], yaw_deg: 0, reflectivity: 0.5}
+    - {center: [-112.5, 82.5, 4.5], size: [7, 8, 9], yaw_deg: 15, reflectivity: 0.7}
+    - {center: [-112.5, 97.5, 3], size: [10, 5, 6], yaw_deg: 30, reflectivity: 0.4}
+    - {center: [-97.5, -97.5, 3.75], size: [8, 7, 7.5], yaw_deg: 5, reflectivity: 0.4}
+    - {center: [-97.5, -82.5, 2.25], size: [6, 8, 4.5], yaw_deg: 20, reflectivity: 0.6}
+    - {center: [-97.5, -67.5, 7.5], size: [9, 5, 15], yaw_deg: 0, reflectivity: 0.3}
+    - {center: [-97.5, -52.5, 6], size: [7, 6, 12], yaw_deg: 15, reflectivity: 0.5}
+    - {center: [-97.5, -37.5, 4.5], size: [10, 7, 9], yaw_deg: 30, reflectivity: 0.7}
+    - {center: [-97.5, -22.5, 3], size: [8, 8, 6], yaw_deg: 10, reflectivity: 0.4}
+    - {center: [-97.5, 22.5, 5.25], size: [7, 7, 10.5], yaw_deg: 20, reflectivity: 0.5}
+    - {center: [-97.5, 37.5, 3.75], size: [10, 8, 7.5], yaw_deg: 0, reflectivity: 0.7}
+    - {center: [-97.5, 52.5, 2.25], size: [8, 5, 4.5], yaw_deg: 15, reflectivity: 0.4}
+    - {center: [-97.5, 67.5, 7.5], size: [6, 6, 15], yaw_deg: 30, reflectivity: 0.6}
+    - {center: [-97.5, 82.5, 6], size: [9, 7, 12], yaw_deg: 10, reflectivity: 0.3}
+    - {center: [-97.5, 97.5, 4.5], size: [7, 8, 9], yaw_deg: 25, reflectivity: 0.5}
+    - {center: [-82.5, -97.5, 5.25], size: [10, 6, 10.5], yaw_deg: 0, reflectivity: 0.5}
+    - {center: [-82.5, -82.5, 3.75], size: [8, 7, 7.5], yaw_deg: 15, reflectivity: 0.7}
+    - {center: [-82.5, -67.5, 2.25], size: [6, 8, 4.5], yaw_deg: 30, reflectivity: 0.4}
+    - {center: [-82.5, -52.5, 7.5], size: [9, 5, 15], yaw_deg: 10, reflectivity: 0.6}
+    - {center: [-82.5, -37.5, 6], size: [7, 6, 12], yaw_deg: 25, reflectivity: 0.3}
+    - {center: [-82.5, -22.5, 4.5], size: [10, 7, 9], yaw_deg: 5, reflectivity: 0.5}
+    - {center: [-82.5, 22.5, 6.75], size: [9, 6, 13.5], yaw_deg: 15, reflectivity: 0.6}
+    - {center: [-82.5, 37.5, 5.25], size: [7, 7, 10.5], yaw_deg: 30, reflectivity: 0.3}
+    - {center: [-82.5, 52.5, 3.75], size: [10, 8, 7.5], yaw_deg: 10, reflectivity: 0.5}
+    - {center: [-82.5, 67.5, 2.25], size: [8, 5, 4.5], yaw_deg: 25, reflectivity: 0.7}
+    - {center: [-82.5, 82.5, 7.5], size: [6, 6, 15], yaw_deg: 5, reflectivity: 0.4}
+    - {center: [-82.5, 97.5, 6], size: [9, 7, 12], yaw_deg: 20, reflectivity: 0.6}
+    - {center: [-67.5, -97.5, 6.75], size: [7, 5, 13.5], yaw_deg: 30, reflectivity: 0.6}
+    - {center: [-67.5, -82.5, 5.25], size: [10, 6, 10.5], yaw_deg: 10, reflectivity: 0.3}
+    - {center: [-67.5, -67.5, 3.75], size: [8, 7, 7.5], yaw_deg: 25, reflectivity: 0.5}
+    - {center: [-67.5, -52.5, 2.25], size: [6, 8, 4.5], yaw_deg: 5, reflectivity: 0.7}
+    - {center: [-67.5, -37.5, 7.5], size: [9, 5, 15], yaw_deg: 20, reflectivity: 0.4}
+    - {center: [-67.5, -22.5, 6], size: [7, 6, 12], yaw_deg: 0, reflectivity: 0.6}
+    - {center: [-67.5, 22.5, 1.5], size: [6, 5, 3], yaw_deg: 10, reflectivity: 0.7}
+    - {center: [-67.5, 37.5, 6.75], size: [9, 6, 13.5], yaw_deg: 25, reflectivity: 0.4}
+    - {center: [-67.5, 52.5, 5.25], size: [7, 7, 10.5], yaw_deg: 5, reflectivity: 0.6}
+    - {center: [-67.5, 67.5, 3.75], size: [10, 8, 7.5], yaw_deg: 20, reflectivity: 0.3}
+    - {center: [-67.5, 82.5, 2.25], size: [8, 5, 4.5], yaw_deg: 0, reflectivity: 0.5}
+    - {center: [-67.5, 97.5, 7.5], size: [6, 6, 15], yaw_deg: 15, reflectivity: 0.7}
+    - {center: [-52.5, -97.5, 1.5], size: [9, 8, 3], yaw_deg: 25, reflectivity: 0.7}
+    - {center: [-52.5, -82.5, 6.75], size: [7, 5, 13.5], yaw_deg: 5, reflectivity: 0.4}
+    - {center: [-52.5, -67.5, 5.25], size: [10, 6, 10.5], yaw_deg: 20, reflectivity: 0.6}
+    - {center: [-52.5, -52.5, 3.75], size: [8, 7, 7.5], yaw_deg: 0, reflectivity: 0.3}
+    - {center: [-52.5, -37.5, 2.25], size: [6, 8, 4.5], yaw_deg: 15, reflectivity: 0.5}
+    - {center: [-52.5, -22.5, 7.5], size: [9, 5, 15], yaw_deg: 30, reflectivity: 0.7}
+    - {center: [-52.5, 22.5, 3], size: [8, 8, 6], yaw_deg: 5, reflectivity: 0.3}
+    - {center: [-52.5, 37.5, 1.5], size: [6, 5, 3], yaw_deg: 20, reflectivity: 0.5}
+    - {center: [-52.5, 52.5, 6.75], size: [9, 6, 13.5], yaw_deg: 0, reflectivity: 0.7}
+    - {center: [-52.5, 67.5, 5.25], size: [7, 7, 10.5], yaw_deg: 15, reflectivity: 0.4}
+    - {center: [-52.5, 82.5, 3.75], size: [10, 8, 7.5], yaw_deg: 30, reflectivity: 0.6}
+    - {center: [-52.5, 97.5, 2.25], size: [8, 5, 4.5], yaw_deg: 10, reflectivity: 0.3}
+    - {center: [-37.5, -97.5, 3], size: [6, 7, 6], yaw_deg: 20, reflectivity: 0.3}
+    - {center: [-37.5, -82.5, 1.5], size: [9, 8, 3], yaw_deg: 0, reflectivity: 0.5}
+    - {center: [-37.5, -67.5, 6.75], size: [7, 5, 13.5], yaw_deg: 15, reflectivity: 0.7}
+    - {center: [-37.5, -52.5, 5.25], size: [10, 6, 10.5], yaw_deg: 30, reflectivity: 0.4}
+    - {center: [-37.5, -37.5, 3.75], size: [8, 7, 7.5], yaw_deg: 10, reflectivity: 0.6}
+    - {center: [-37.5, -22.5, 2.25], size: [6, 8, 4.5], yaw_deg: 25, reflectivity: 0.3}
+    - {center: [-37.5, 22.5, 4.5], size: [10, 7, 9], yaw_deg: 0, reflectivity: 0.4}
+    - {center: [-37.5, 37.5, 3], size: [8, 8, 6], yaw_deg: 15, reflectivity: 0.6}
+    - {center: [-37.5, 52.5, 1.5], size: [6, 5, 3], yaw_deg: 30, reflectivity: 0.3}
+    - {center: [-37.5, 67.5, 6.75], size: [9, 6, 13.5], yaw_deg: 10, reflectivity: 0.5}
+    - {center: [-37.5, 82.5, 5.25], size: [7, 7, 10.5], yaw_deg: 25, reflectivity: 0.7}
+    - {center: [-37.5, 97.5, 3.75], size: [10, 8, 7.5], yaw_deg: 5, reflectivity: 0.4}
+    - {center: [-22.5, -97.5, 4.5], size: [8, 6, 9], yaw_deg: 15, reflectivity: 0.4}
+    - {center: [-22.5, -82.5, 3], size: [6, 7, 6], yaw_deg: 30, reflectivity: 0.6}
+    - {center: [-22.5, -67.5, 1.5], size: [9, 8, 3], yaw_deg: 10, reflectivity: 0.3}
+    - {center: [-22.5, -52.5, 6.75], size: [7, 5, 13.5], yaw_deg: 25, reflectivity: 0.5}
+    - {center: [-22.5, -37.5, 5.25], size: [10, 6, 10.5], yaw_deg: 5, reflectivity: 0.7}
+    - {center: [-22.5, -22.5, 3.75], size: [8, 7, 7.5], yaw_deg: 20, reflectivity: 0.4}
+    - {center: [-22.5, 22.5, 6], size: [7, 6, 12], yaw_deg: 30, reflectivity: 0.5}
+    - {center: [-22.5, 37.5, 4.5], size: [10, 7, 9], yaw_deg: 10, reflectivity: 0.7}
+    - {center: [-22.5, 52.5, 3], size: [8, 8, 6], yaw_deg: 25, reflectivity: 0.4}
+    - {center: [-22.5, 67.5, 1.5], size: [6, 5, 3], yaw_deg: 5, reflectivity: 0.6}
+    - {center: [-22.5, 82.5, 6.75], size: [9, 6, 13.5], yaw_deg: 20, reflectivity: 0.3}
+    - {center: [-22.5, 97.5, 5.25], size: [7, 7, 10.5], yaw_deg: 0, reflectivity: 0.5}
+    - {center: [-7.5, -97.5, 6], size: [10, 5, 12], yaw_deg: 10, reflectivity: 0.5}
+    - {center: [-7.5, -82.5, 4.5], size: [8, 6, 9], yaw_deg: 25, reflectivity: 0.7}
+    - {center: [-7.5, -67.5, 3], size: [6, 7, 6], yaw_deg: 5, reflectivity: 0.4}
+    - {center: [-7.5, -52.5, 1.5], size: [9, 8, 3], yaw_deg: 20, reflectivity: 0.6}
+    - {center: [-7.5, -37.5, 6.75], size: [7, 5, 13.5], yaw_deg: 0, reflectivity: 0.3}
+    - {center: [-7.5, -22.5, 5.25], size: [10, 6, 10.5], yaw_deg: 15, reflectivity: 0.5}
+    - {center: [-7.5, 22.5, 7.5], size: [9, 5, 15], yaw_deg: 25, reflectivity: 0.6}
+    - {center: [-7.5, 37.5, 6], size: [7, 6, 12], yaw_deg: 5, reflectivity: 0.3}
+    - {center: [-7.5, 52.5, 4.5], size: [10, 7, 9], yaw_deg: 20, reflectivity: 0.5}
+    - {center: [-7.5, 67.5, 3], size: [8, 8, 6], yaw_deg: 0, reflectivity: 0.7}
+    - {center: [-7.5, 82.5, 1.5], size: [6, 5, 3], yaw_deg: 15, reflectivity: 0.4}
+    - {center: [-7.5, 97.5, 6.75], size: [9, 6, 13.5], yaw_deg: 30, reflectivity: 0.6}
+    - {center: [7.5, -97.5, 7.5], size: [7, 8, 15], yaw_deg: 5, reflectivity: 0.6}
+    - {center: [7.5, -82.5, 6], size: [10, 5, 12], yaw_deg: 20, reflectivity: 0.3}
+    - {center: [7.5, -67.5, 4.5], size: [8, 6, 9], yaw_deg: 0, reflectivity: 0.5}
+    - {center: [7.5, -52.5, 3], size: [6, 7, 6], yaw_deg: 15, reflectivity: 0.7}
+    - {center: [7.5, -37.5, 1.5], size: [9, 8, 3], yaw_deg: 30, reflectivity: 0.4}
+    - {center: [7.5, -22.5, 6.75], size: [7, 5, 13.5], yaw_deg: 10, reflectivity: 0.6}
+    - {center: [7.5, 22.5, 2.25], size: [6, 8, 4.5], yaw_deg: 20, reflectivity: 0.7}
+    - {center: [7.5, 37.5, 7.5], size: [9, 5, 15], yaw_deg: 0, reflectivity: 0.4}
+    - {center: [7.5, 52.5, 6], size: [7, 6, 12], yaw_deg: 15, reflectivity: 0.6}
+    - {center: [7.5, 67.5, 4.5], size: [10, 7, 9], yaw_deg: 30, reflectivity: 0.3}
+    - {center: [7.5, 82.5, 3], size: [8, 8, 6], yaw_deg: 10, reflectivity: 0.5}
+    - {center: [7.5, 97.5, 1.5], size: [6, 5, 3], yaw_deg: 25, reflectivity: 0.7}
+    - {center: [22.5, -97.5, 2.25], size: [9, 7, 4.5], yaw_deg: 0, reflectivity: 0.7}
+    - {center: [22.5, -82.5, 7.5], size: [7, 8, 15], yaw_deg: 15, reflectivity: 0.4}
+    - {center: [22.5, -67.5, 6], size: [10, 5, 12], yaw_deg: 30, reflectivity: 0.6}
+    - {center: [22.5, -52.5, 4.5], size: [8, 6, 9], yaw_deg: 10, reflectivity: 0.3}
+    - {center: [22.5, -37.5, 3], size: [6, 7, 6], yaw_deg: 25, reflectivity: 0.5}
+    - {center: [22.5, -22.5, 1.5], size: [9, 8, 3], yaw_deg: 5, reflectivity: 0.7}
+    - {center: [22.5, 22.5, 3.75], size: [8, 7, 7.5], yaw_deg: 15, reflectivity: 0.3}
+    - {center: [22.5, 37.5, 2.25], size: [6, 8, 4.5], yaw_deg: 30, reflectivity: 0.5}
+    - {center: [22.5, 52.5, 7.5], size: [9, 5, 15], yaw_deg: 10, reflectivity: 0.7}
+    - {center: [22.5, 67.5, 6], size: [7, 6, 12], yaw_deg: 25, reflectivity: 0.4}
+    - {center: [22.5, 82.5, 4.5], size: [10, 7, 9], yaw_deg: 5, reflectivity: 0.6}
+    - {center: [22.5, 97.5, 3], size: [8, 8, 6], yaw_deg: 20, reflectivity: 0.3}
+    - {center: [37.5, -97.5, 3.75], size: [6, 6, 7.5], yaw_deg: 30, reflectivity: 0.3}
+    - {center: [37.5, -82.5, 2.25], size: [9, 7, 4.5], yaw_deg: 10, reflectivity: 0.5}
+    - {center: [37.5, -67.5, 7.5], size: [7, 8, 15], yaw_deg: 25, reflectivity: 0.7}
+    - {center: [37.5, -52.5, 6], size: [10, 5, 12], yaw_deg: 5, reflectivity: 0.4}
+    - {center: [37.5, -37.5, 4.5], size: [8, 6, 9], yaw_deg: 20, reflectivity: 0.6}
+    - {center: [37.5, -22.5, 3], size: [6, 7, 6], yaw_deg: 0, reflectivity: 0.3}
+    - {center: [37.5, 22.5, 5.25], size: [10, 6, 10.5], yaw_deg: 10, reflectivity: 0.4}
+    - {center: [37.5, 37.5, 3.75], size: [8, 7, 7.5], yaw_deg: 25, reflectivity: 0.6}
+    - {center: [37.5, 52.5, 2.25], size: [6, 8, 4.5], yaw_deg: 5, reflectivity: 0.3}
+    - {center: [37.5, 67.5, 7.5], size: [9, 5, 15], yaw_deg: 20, reflectivity: 0.5}
+    - {center: [37.5, 82.5, 6], size: [7, 6, 12], yaw_deg: 0, reflectivity: 0.7}
+    - {center: [37.5, 97.5, 4.5], size: [10, 7, 9], yaw_deg: 15, reflectivity: 0.4}
+    - {center: [52.5, -97.5, 5.25], size: [8, 5, 10.5], yaw_deg: 25, reflectivity: 0.4}
+    - {center: [52.5, -82.5, 3.75], size: [6, 6, 7.5], yaw_deg: 5, reflectivity: 0.6}
+    - {center: [52.5, -67.5, 2.25], size: [9, 7, 4.5], yaw_deg: 20, reflectivity: 0.3}
+    - {center: [52.5, -52.5, 7.5], size: [7, 8, 15], yaw_deg: 0, reflectivity: 0.5}
+    - {center: [52.5, -37.5, 6], size: [10, 5, 12], yaw_deg: 15, reflectivity: 0.7}
+    - {center: [52.5, -22.5, 4.5], size: [8, 6, 9], yaw_deg: 30, reflectivity: 0.4}
+    - {center: [52.5, 22.5, 6.75], size: [7, 5, 13.5], yaw_deg: 5, reflectivity: 0.5}
+    - {center: [52.5, 37.5, 5.25], size: [10, 6, 10.5], yaw_deg: 20, reflectivity: 0.7}
+    - {center: [52.5, 52.5, 3.75], size: [8, 7, 7.5], yaw_deg: 0, reflectivity: 0.4}
+    - {center: [52.5, 67.5, 2.25], size: [6, 8, 4.5], yaw_deg: 15, reflectivity: 0.6}
+    - {center: [52.5, 82.5, 7.5], size: [9, 5, 15], yaw_deg: 30, reflectivity: 0.3}
+    - {center: [52.5, 97.5, 6], size: [7, 6, 12], yaw_deg: 10, reflectivity: 0.5}
+    - {center: [67.5, -97.5, 6.75], size: [10, 8, 13.5], yaw_deg: 20, reflectivity: 0.5}
+    - {center: [67.5, -82.5, 5.25], size: [8, 5, 10.5], yaw_deg: 0, reflectivity: 0.7}
+    - {center: [67.5, -67.5, 3.75], size: [6, 6, 7.5], yaw_deg: 15, reflectivity: 0.4}
+    - {center: [67.5, -52.5, 2.25], size: [9, 7, 4.5], yaw_deg: 30, reflectivity: 0.6}
+    - {center: [67.5, -37.5, 7.5], size: [7, 8, 15], yaw_deg: 10, reflectivity: 0.3}
+    - {center: [67.5, -22.5, 6], size: [10, 5, 12], yaw_deg: 25, reflectivity: 0.5}
+    - {center: [67.5, 22.5, 1.5], size: [9, 8, 3], yaw_deg: 0, reflectivity: 0.6}
+    - {center: [67.5, 37.5, 6.75], size: [7, 5, 13.5], yaw_deg: 15, reflectivity: 0.3}
+    - {center: [67.5, 52.5, 5.25], size: [10, 6, 10.5], yaw_deg: 30, reflectivity: 0.5}
+    - {center: [67.5, 67.5, 3.75], size: [8, 7, 7.5], yaw_deg: 10, reflectivity: 0.7}
+    - {center: [67.5, 82.5, 2.25], size: [6, 8, 4.5], yaw_deg: 25, reflectivity: 0.4}
+    - {center: [67.5, 97.5, 7.5], size: [9, 5, 15], yaw_deg: 5, reflectivity: 0.6}
+    - {center: [82.5, -97.5, 1.5], size: [7, 7, 3], yaw_deg: 15, reflectivity: 0.6}
+    - {center: [82.5, -82.5, 6.75], size: [10, 8, 13.5], yaw_deg: 30, reflectivity: 0.3}
+    - {center: [82.5, -67.5, 5.25], size: [8, 5, 10.5], yaw_deg: 10, reflectivity: 0.5}
+    - {center: [82.5, -52.5, 3.75], size: [6, 6, 7.5], yaw_deg: 25, reflectivity: 0.7}
+    - {center: [82.5, -37.5, 2.25], size: [9, 7, 4.5], yaw_deg: 5, reflectivity: 0.4}
+    - {center: [82.5, -22.5, 7.5], size: [7, 8, 15], yaw_deg: 20, reflectivity: 0.6}
+    - {center: [82.5, 22.5, 3], size: [6, 7, 6], yaw_deg: 30, reflectivity: 0.7}
+    - {center: [82.5, 37.5, 1.5], size: [9, 8, 3], yaw_deg: 10, reflectivity: 0.4}
+    - {center: [82.5, 52.5, 6.75], size: [7, 5, 13.5], yaw_deg: 25, reflectivity: 0.6}
+    - {center: [82.5, 67.5, 5.25], size: [10, 6, 10.5], yaw_deg: 5, reflectivity: 0.3}
+    - {center: [82.5, 82.5, 3.75], size: [8, 7, 7.5], yaw_deg: 20, reflectivity: 0.5}
+    - {center: [82.5, 97.5, 2.25], size: [6, 8, 4.5], yaw_deg: 0, reflectivity: 0.7}
+    - {center: [97.5, -97.5, 3], size: [9, 6, 6], yaw_deg: 10, reflectivity: 0.7}
+    - {center: [97.5, -82.5, 1.5], size: [7, 7, 3], yaw_deg: 25, reflectivity: 0.4}
+    - {center: [97.5, -67.5, 6.75], size: [10, 8, 13.5], yaw_deg: 5, reflectivity: 0.6}
+    - {center: [97.5, -52.5, 5.25], size: [8, 5, 10.5], yaw_deg: 20, reflectivity: 0.3}
+    - {center: [97.5, -37.5, 3.75], size: [6, 6, 7.5], yaw_deg: 0, reflectivity: 0.5}
+    - {center: [97.5, -22.5, 2.25], size: [9, 7, 4.5], yaw_deg: 15, reflectivity: 0.7}
+    - {center: [97.5, 22.5, 4.5], size: [8, 6, 9], yaw_deg: 25, reflectivity: 0.3}
+    - {center: [97.5, 37.5, 3], size: [6, 7, 6], yaw_deg: 5, reflectivity: 0.5}
+    - {center: [97.5, 52.5, 1.5], size: [9, 8, 3], yaw_deg: 20, reflectivity: 0.7}
+    - {center: [97.5, 67.5, 6.75], size: [7, 5, 13.5], yaw_deg: 0, reflectivity: 0.4}
+    - {center: [97.5, 82.5, 5.25], size: [10, 6, 10.5], yaw_deg: 15, reflectivity: 0.6}
+    - {center: [97.5, 97.5, 3.75], size: [8, 7, 7.5], yaw_deg: 30, reflectivity: 0.3}
+    - {center: [112.5, -97.5, 4.5], size: [6, 5, 9], yaw_deg: 5, reflectivity: 0.3}
+    - {center: [112.5, -82.5, 3], size: [9, 6, 6], yaw_deg: 20, reflectivity: 0.5}
+    - {center: [112.5, -67.5, 1.5], size: [7, 7, 3], yaw_deg: 0, reflectivity: 0.7}
+    - {center: [112.5, -52.5, 6.75], size: [10, 8, 13.5], yaw_deg: 15, reflectivity: 0.4}
+    - {center: [112.5, -37.5, 5.25], size: [8, 5, 10.5], yaw_deg: 30, reflectivity: 0.6}
+    - {center: [112.5, -22.5, 3.75], size: [6, 6, 7.5], yaw_deg: 10, reflectivity: 0.3}
+    - {center: [112.5, 22.5, 6], size: [10, 5, 12], yaw_deg: 20, reflectivity: 0.4}
+    - {center: [112.5, 37.5, 4.5], size: [8, 6, 9], yaw_deg: 0, reflectivity: 0.6}
+    - {center: [112.5, 52.5, 3], size: [6, 7, 6], yaw_deg: 15, reflectivity: 0.3}
+    - {center: [112.5, 67.5, 1.5], size: [9, 8, 3], yaw_deg: 30, reflectivity: 0.5}
+    - {center: [112.5, 82.5, 6.75], size: [7, 5, 13.5], yaw_deg: 10, reflectivity: 0.7}
+    - {center: [112.5, 97.5, 5.25], size: [10, 6, 10.5], yaw_deg: 25, reflectivity: 0.4}
+    - {center: [127.5, -97.5, 6], size: [8, 8, 12], yaw_deg: 0, reflectivity: 0.4}
+    - {center: [127.5, -82.5, 4.5], size: [6, 5, 9], yaw_deg: 15, reflectivity: 0.6}
+    - {center: [127.5, -67.5, 3], size: [9, 6, 6], yaw_deg: 30, reflectivity: 0.3}
+    - {center: [127.5, -52.5, 1.5], size: [7, 7, 3], yaw_deg: 10, reflectivity: 0.5}
+    - {center: [127.5, -37.5, 6.75], size: [10, 8, 13.5], yaw_deg: 25, reflectivity: 0.7}
+    - {center: [127.5, -22.5, 5.25], size: [8, 5, 10.5], yaw_deg: 5, reflectivity: 0.4}
+    - {center: [127.5, 22.5, 7.5], size: [7, 8, 15], yaw_deg: 15, reflectivity: 0.5}
+    - {center: [127.5, 37.5, 6], size: [10, 5, 12], yaw_deg: 30, reflectivity: 0.7}
+    - {center: [127.5, 52.5, 4.5], size: [8, 6, 9], yaw_deg: 10, reflectivity: 0.4}
+    - {center: [127.5, 67.5, 3], size: [6, 7, 6], yaw_deg: 25, reflectivity: 0.6}
+    - {center: [127.5, 82.5, 1.5], size: [9, 8, 3], yaw_deg: 5, reflectivity: 0.3}
+    - {center: [127.5, 97.5, 6.75], size: [7, 5, 13.5], yaw_deg: 20, reflectivity: 0.5}
+    - {center: [142.5, -97.5, 7.5], size: [10, 7, 15], yaw_deg: 30, reflectivity: 0.5}
+    - {center: [142.5, -82.5, 6], size: [8, 8, 12], yaw_deg: 10, reflectivity: 0.7}
+    - {center: [142.5, -67.5, 4.5], size: [6, 5, 9], yaw_deg: 25, reflectivity: 0.4}
+    - {center: [142.5, -52.5, 3], size: [9, 6, 6], yaw_deg: 5, reflectivity: 0.6}
+    - {center: [142.5, -37.5, 1.5], size: [7, 7, 3], yaw_deg: 20, reflectivity: 0.3}
+    - {center: [142.5, -22.5, 6.75], size: [10, 8, 13.5], yaw_deg: 0, reflectivity: 0.5}
+    - {center: [142.5, 22.5, 2.25], size: [9, 7, 4.5], yaw_deg: 10, reflectivity: 0.6}
+    - {center: [142.5, 37.5, 7.5], size: [7, 8, 15], yaw_deg: 25, reflectivity: 0.3}
+    - {center: [142.5, 52.5, 6], size: [10, 5, 12], yaw_deg: 5, reflectivity: 0.5}
+    - {center: [142.5, 67.5, 4.5], size: [8, 6, 9], yaw_deg: 20, reflectivity: 0.7}
+    - {center: [142.5, 82.5, 3], size: [6, 7, 6], yaw_deg: 0, reflectivity: 0.4}
+    - {center: [142.5, 97.5, 1.5], size: [9, 8, 3], yaw_deg: 15, reflectivity: 0.6}
+    - {center: [157.5, -97.5, 2.25], size: [7, 6, 4.5], yaw_deg: 25, reflectivity: 0.6}
+    - {center: [157.5, -82.5, 7.5], size: [10, 7, 15], yaw_deg: 5, reflectivity: 0.3}
+    - {center: [157.5, -67.5, 6], size: [8, 8, 12], yaw_deg: 20, reflectivity: 0.5}
+    - {center: [157.5, -52.5, 4.5], size: [6, 5, 9], yaw_deg: 0, reflectivity: 0.7}
+    - {center: [157.5, -37.5, 3], size: [9, 6, 6], yaw_deg: 15, reflectivity: 0.4}
+    - {center: [157.5, -22.5, 1.5], size: [7, 7, 3], yaw_deg: 30, reflectivity: 0.6}
+    - {center: [157.5, 22.5, 3.75], size: [6, 6, 7.5], yaw_deg: 5, reflectivity: 0.7}
+    - {center: [157.5, 37.5, 2.25], size: [9, 7, 4.5], yaw_deg: 20, reflectivity: 0.4}
+    - {center: [157.5, 52.5, 7.5], size: [7, 8, 15], yaw_deg: 0, reflectivity: 0.6}
+    - {center: [157.5, 67.5, 6], size: [10, 5, 12], yaw_deg: 15, reflectivity: 0.3}
+    - {center: [157.5, 82.5, 4.5], size: [8, 6, 9], yaw_deg: 30, reflectivity: 0.5}
+    - {center: [157.5, 97.5, 3], size: [6, 7, 6], yaw_deg: 10, reflectivity: 0.7}
+    - {center: [172.5, -97.5, 3.75], size: [9, 5, 7.5], yaw_deg: 20, reflectivity: 0.7}
+    - {center: [172.5, -82.5, 2.25], size: [7, 6, 4.5], yaw_deg: 0, reflectivity: 0.4}
+    - {center: [172.5, -67.5, 7.5], size: [10, 7, 15], yaw_deg: 15, reflectivity: 0.6}
+    - {center: [172.5, -52.5, 6], size: [8, 8, 12], yaw_deg: 30, reflectivity: 0.3}
+    - {center: [172.5, -37.5, 4.5], size: [6, 5, 9], yaw_deg: 10, reflectivity: 0.5}
+    - {center: [172.5, -22.5, 3], size: [9, 6, 6], yaw_deg: 25, reflectivity: 0.7}
+    - {center: [172.5, 22.5, 5.25], size: [8, 5, 10.5], yaw_deg: 0, reflectivity: 0.3}
+    - {center: [172.5, 37.5, 3.75], size: [6, 6, 7.5], yaw_deg: 15, reflectivity: 0.5}
+    - {center: [172.5, 52.5, 2.25], size: [9, 7, 4.5], yaw_deg: 30, reflectivity: 0.7}
+    - {center: [172.5, 67.5, 7.5], size: [7, 8, 15], yaw_deg: 10, reflectivity: 0.4}
+    - {center: [172.5, 82.5, 6], size: [10, 5, 12], yaw_deg: 25, reflectivity: 0.6}
+    - {center: [172.5, 97.5, 4.5], size: [8, 6, 9], yaw_deg: 5, reflectivity: 0.3}
+    - {center: [187.5, -97.5, 5.25], size: [6, 8, 10.5], yaw_deg: 15, reflectivity: 0.3}
+    - {center: [187.5, -82.5, 3.75], size: [9, 5, 7.5], yaw_deg: 30, reflectivity: 0.5}
+    - {center: [187.5, -67.5, 2.25], size: [7, 6, 4.5], yaw_deg: 10, reflectivity: 0.7}
+    - {center: [187.5, -52.5, 7.5], size: [10, 7, 15], yaw_deg: 25, reflectivity: 0.4}
+    - {center: [187.5, -37.5, 6], size: [8, 8, 12], yaw_deg: 5, reflectivity: 0.6}
+    - {center: [187.5, -22.5, 4.5], size: [6, 5, 9], yaw_deg: 20, reflectivity: 0.3}
+    - {center: [187.5, 22.5, 6.75], size: [10, 8, 13.5], yaw_deg: 30, reflectivity: 0.4}
+    - {center: [187.5, 37.5, 5.25], size: [8, 5, 10.5], yaw_deg: 10, reflectivity: 0.6}
+    - {center: [187.5, 52.5, 3.75], size: [6, 6, 7.5], yaw_deg: 25, reflectivity: 0.3}
+    - {center: [187.5, 67.5, 2.25], size: [9, 7, 4.5], yaw_deg: 5, reflectivity: 0.5}
+    - {center: [187.5, 82.5, 7.5], size: [7, 8, 15], yaw_deg: 20, reflectivity: 0.7}
+    - {center: [187.5, 97.5, 6], size: [10, 5, 12], yaw_deg: 0, reflectivity: 0.4}
+  cylinders:
+    - {center: [-150, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [-135, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [-120, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [-105, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [-90, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [-75, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [-60, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [-45, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [-30, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [-15, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [0, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [15, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [30, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [45, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [60, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [75, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [90, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [105, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [120, 4.5, 2.5], radius: 0.12, height: 5}
+    - {center: [135, 4.5, 2.5], radius: 0.12, height: 5}
+  meshes:
+    - {file: meshes/building.obj, position: [-120, -12, 0], yaw_deg: 0}
+    - {file: meshes/building.obj, position: [-30, -12, 0], yaw_deg: 90}
+    - {file: meshes/building.obj, position: [60, -12, 0], yaw_deg: 180}
+    - {file: meshes/building.obj, position: [150, -12, 0], yaw_deg: 270}
+    - {file: meshes/car.obj, position: [-140, -5.5, 0], yaw_deg: 0}
+    - {file: meshes/car.obj, position: [-103, -5.5, 0], yaw_deg: 180}
+    - {file: meshes/car.obj, position: [-66, -5.5, 0], yaw_deg: 0}
+    - {file: meshes/car.obj, position: [-29, -5.5, 0], yaw_deg: 180}
+    - {file: meshes/car.obj, position: [8, -5.5, 0], yaw_deg: 0}
+    - {file: meshes/car.obj, position: [45, -5.5, 0], yaw_deg: 180}
+    - {file: meshes/car.obj, position: [82, -5.5, 0], yaw_deg: 0}
+    - {file: meshes/car.obj, position: [119, -5.5, 0], yaw_deg: 180}
+    - {file: meshes/pedestrian.obj, position: [-100, 6.2, 0], yaw_deg: 0}
+    - {file: meshes/pedestrian.obj, position: [-59, 6.2, 0], yaw_deg: 30}
+    - {file: meshes/pedestrian.obj, position: [-18, 6.2, 0], yaw_deg: 60}
+    - {file: meshes/pedestrian.obj, position: [23, 6.2, 0], yaw_deg: 90}
+    - {file: meshes/pedestrian.obj, position: [64, 6.2, 0], yaw_deg: 120}
+    - {file: meshes/pedestrian.obj, position: [105, 6.2, 0], yaw_deg: 150}
+  smoke:
+    - {center: [20, 0, 3], size: [30, 20, 6], extinction: 0.1, start: 10, end: 80}
+  actors:
+    - {shape: box, size: [4.5, 1.8, 1.5], waypoints: [[-180, 2], [180, 2]], speed: 10, loop: true}
+    - {shape: cylinder, size: [0.5, 0.5, 1.75], waypoints: [[-50, 7.5], [50, 7.5]], speed: 1.4, loop: true}
+
+trajectory:
+  waypoints: [[-170, 0], [170, 0]]
+  speed: 4.0
