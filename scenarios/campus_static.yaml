@@ -21,6 +21,11 @@ world:
     - {center: [50, -8, 3], radius: 0.5, height: 6}
     - {center: [100, 40, 3], radius: 0.5, height: 6}
     - {center: [100, -40, 3], radius: 0.5, height: 6}
+  meshes:                      # the project's own OBJ meshes (assets/meshes)
+    - {file: meshes/building.obj, position: [-30, 20, 0], yaw_deg: 90}
+    - {file: meshes/car.obj, position: [70, 6, 0], yaw_deg: 0}
+    - {file: meshes/car.obj, position: [76.5, 6, 0], yaw_deg: 0}
+    - {file: meshes/pedestrian.obj, position: [45, -5, 0], yaw_deg: 30}
 trajectory:
   waypoints: [[0, 0], [60, 0], [100, 0], [100, 40], [60, 42], [20, 40], [0, 40], [-10, 20], [0, 0]]
   speed: 2.0
