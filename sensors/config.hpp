@@ -22,9 +22,11 @@ struct LidarConfig {
   // Smoke: extinction of the beam at 905 nm relative to the scenario's (visible) extinction.
   double smoke_extinction_scale = 0.5;
   // Smoke backscatter per unit extinction relative to a Lambertian target of reflectivity 1
-  // (sensors/lidar_echo.hpp). 0.003 puts the onset of the smoke shell at a 905 nm extinction of
-  // about 0.027 1/m (MOR about 110 m), calibrated against Hahner et al. (anchors.md).
-  double smoke_backscatter = 0.003;
+  // (sensors/lidar_echo.hpp). 0.0006, against the threshold of a 10% target at 100 m, puts the
+  // onset of the smoke shell at a 905 nm extinction of about 0.027 1/m (MOR about 110 m),
+  // calibrated against Hahner et al. (anchors.md); it was 0.003 against a 50% target, the same
+  // ratio to the threshold.
+  double smoke_backscatter = 0.0006;
   Mounting mounting{Eigen::Vector3d(0.0, 0.0, 0.4), Eigen::Vector3d::Zero()};
 };
 

@@ -27,7 +27,10 @@
 namespace afrlio::sensors {
 
 struct LidarLinkBudget {
-  double reference_reflectivity = 0.5;  // just detectable at max_range, normal incidence, clear air
+  // Just detectable at max_range, normal incidence, clear air: the VLP-16 datasheet's "up to
+  // 100 m" read for a 10% (dark) target, as HDL-64E specifies 50 m for 10% pavement and the
+  // VLP-16 has the longer range. (0.5 made asphalt at normal incidence vanish beyond 63 m.)
+  double reference_reflectivity = 0.1;
   double pulse_length = 5.996;          // m, L = c * tau_H with tau_H = 20 ns
   double overlap_start = 0.9;           // m, xi(r) = 0 up to here ...
   double overlap_full = 1.0;            // m, ... rising linearly to 1 here

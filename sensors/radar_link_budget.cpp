@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -61,6 +62,14 @@ RadarLinkModel::RadarLinkModel(const RadarConfig& c, const RadarLinkBudget& b)
           "radar incidence_exponent must be >= 1, got " + std::to_string(b.incidence_exponent));
   require(non_negative(b.multipath_loss_db), "radar multipath_loss_db must be >= 0, got " +
                                                  std::to_string(b.multipath_loss_db));
+  require(std::isfinite(b.wall_permittivity) && b.wall_permittivity >= 1.0 &&
+              non_negative(b.wall_permittivity_loss),
+          "radar wall permittivity must be >= 1 with a loss >= 0, got " +
+              std::to_string(b.wall_permittivity) + " - j " +
+              std::to_string(b.wall_permittivity_loss));
+  require(non_negative(b.wall_roughness) && positive(b.wavelength),
+          "radar wall_roughness must be >= 0 and wavelength positive, got " +
+              std::to_string(b.wall_roughness) + " and " + std::to_string(b.wavelength));
   require(positive(b.cfar_training_cells), "radar cfar_training_cells must be positive, got " +
                                                std::to_string(b.cfar_training_cells));
   require(positive(b.noise_k) && non_negative(b.range_bias) && non_negative(b.angle_bias) &&
@@ -115,6 +124,22 @@ double RadarLinkModel::range_spread(double cos_incidence, double range,
   if (c <= 0.0) return std::numeric_limits<double>::infinity();
   const double s = std::sqrt(std::max(0.0, 1.0 - c * c));
   return std::max(1.0, range * in_plane_width * s / (config_.range_resolution * c));
+}
+
+double RadarLinkModel::bounce_reflectance(double cos_incidence) const {
+  if (!budget_.fresnel_multipath) return 1.0;
+  const double c = std::clamp(std::abs(cos_incidence), 0.0, 1.0);
+  const std::complex<double> eps(budget_.wall_permittivity, -budget_.wall_permittivity_loss);
+  const std::complex<double> root = std::sqrt(eps - (1.0 - c * c));
+  const std::complex<double> te = (c - root) / (c + root);
+  const std::complex<double> tm = (eps * c - root) / (eps * c + root);
+  const double k = 4.0 * std::numbers::pi * budget_.wall_roughness * c / budget_.wavelength;
+  return 0.5 * (std::norm(te) + std::norm(tm)) * std::exp(-k * k);
+}
+
+double RadarLinkModel::multipath_gain(double cos_incidence) const {
+  const double r = bounce_reflectance(cos_incidence);
+  return r * r * std::pow(10.0, -budget_.multipath_loss_db / 10.0);
 }
 
 double RadarLinkModel::cfar_clutter_fraction(double range_spread) const {

@@ -31,7 +31,24 @@ struct RadarLinkBudget {
   double incidence_exponent = 2.0;   // n in sigma0 = rcs_per_m2 cos^n(theta) (>= 1)
   double min_range = 0.5;            // m, closer returns are blanked
   double cfar_training_cells = 16.0; // range cells averaged by the CA-CFAR (both sides)
-  double multipath_loss_db = 6.0;    // extra loss of a mirror ghost (two bounces off the wall)
+  // Multipath ghost (two bounces off the specular wall, out and back along the mirrored path):
+  // each bounce keeps the wall's Fresnel power reflectance |Gamma(theta)|^2 at the beam's incidence
+  // theta, the mean of TE and TM (the polarisation is not modelled), for the complex relative
+  // permittivity eps' - j eps'' below, times the rough-surface specular factor
+  // exp(-(4 pi h cos(theta) / lambda)^2) of a wall of rms height h (Beckmann and Spizzichino
+  // 1963; Ament 1953); multipath_loss_db is lost on top. Defaults: concrete at 77 GHz after
+  // ITU-R P.2040-1 (eps' = 5.24, sigma = 0.0462 f^0.7822 S/m = 1.36 S/m, eps'' = sigma /
+  // (2 pi f eps0) = 0.32) and h = 0.42 mm (lambda = 3.9 mm). Both bounces together: at 85 deg
+  // incidence (grazing) 4 dB of Fresnel and 0.1 of roughness, at 60 deg 14 + 4 dB, at 30 deg
+  // 16 + 12 dB: a wall seen at grazing incidence stays a good mirror, one seen near normal
+  // incidence hardly is. h was calibrated in the real tunnel of tunnel_gnss.yaml to 12% ghosts
+  // (tests/sensors_world; 0.3 mm gives 24%, 0.5 mm 3%); a flat 6 dB gave 31%.
+  double multipath_loss_db = 0.0;
+  bool fresnel_multipath = true;     // false: multipath_loss_db alone
+  double wall_permittivity = 5.24;       // eps', relative
+  double wall_permittivity_loss = 0.32;  // eps'' (>= 0)
+  double wall_roughness = 0.42e-3;       // m, rms surface height h
+  double wavelength = 3.9e-3;            // m, 77 GHz
   double noise_k = 0.5;              // sigma = res * sqrt(noise_k / SNR + bias^2)
   double range_bias = 0.05;          // high-SNR range sigma, fraction of the range resolution
   double angle_bias = 0.1;           // high-SNR angle sigma, fraction of the angle resolution
@@ -53,6 +70,12 @@ class RadarLinkModel {
                    double in_plane_width) const;
   // Range cells the same patch spreads over (R w tan(theta) / dr, at least 1).
   double range_spread(double cos_incidence, double range, double in_plane_width) const;
+  // Power kept by one specular bounce at cos_incidence: the mean of |Gamma_TE|^2 and
+  // |Gamma_TM|^2 (Fresnel) times the roughness factor, or 1 when fresnel_multipath is off.
+  double bounce_reflectance(double cos_incidence) const;
+  // Linear power factor of a ghost whose beam met the wall at cos_incidence: two bounces and
+  // multipath_loss_db.
+  double multipath_gain(double cos_incidence) const;
   // Fraction g of the CFAR training cells the patch's own clutter fills.
   double cfar_clutter_fraction(double range_spread) const;
 

@@ -165,7 +165,6 @@ RadarScan RadarModel::scan(double t, const MotionSource& motion,
   if (!mirror_rays_.empty()) {
     mirror_hits_.resize(mirror_rays_.size());
     world.cast(mirror_rays_, mirror_hits_);
-    const double loss = std::pow(10.0, -link_.budget().multipath_loss_db / 10.0);
     for (std::size_t m = 0; m < mirror_rays_.size(); ++m) {
       const RayHit& g = mirror_hits_[m];
       const std::size_t b = static_cast<std::size_t>(mirror_source_[m]);
@@ -188,7 +187,8 @@ RadarScan RadarModel::scan(double t, const MotionSource& motion,
           in_plane_width(R_world_radar.transpose() * mirror(g.normal), c.azimuth, c.elevation);
       const double rcs = link_.patch_rcs(g.material.rcs_per_m2, cos_incidence, range, width);
       const double clutter = link_.cfar_clutter_fraction(link_.range_spread(cos_incidence, range, width));
-      add_if_detected(c, loss * link_.point_snr(rcs, range), clutter);
+      const double gain = link_.multipath_gain(d.dot(n));  // the beam's incidence on the wall
+      add_if_detected(c, gain * link_.point_snr(rcs, range), clutter);
     }
   }
 

@@ -11,7 +11,8 @@
 // Ghost (mirror image about the specular plane, normal n): a beam that hits a specular surface at
 // range r1 continues along the mirrored direction; if it meets a target after r2 more, the radar
 // sees the target's mirror image along the original beam at range r1 + r2, with the target's SNR
-// at that path length less multipath_loss_db, and the image's Doppler
+// at that path length times the two bounces' Fresnel reflectance and less multipath_loss_db
+// (RadarLinkModel::multipath_gain), and the image's Doppler
 // ((I - 2 n n^T) v_target - v_radar) . u_beam.
 // Detections of one resolution cell (range, Doppler, azimuth, elevation) merge: the strongest
 // wins; the angle estimator keeps local maxima only (a detection next to a stronger one in the

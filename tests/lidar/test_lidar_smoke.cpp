@@ -118,8 +118,9 @@ TEST(LidarEcho, UniformSmokeTableMatchesTheExactIntegral) {
 
 TEST(LidarEcho, ThresholdIsTheReferenceTargetAtMaxRange) {
   const LidarEchoModel model(LidarLinkBudget{}, 100.0, 0.5, 0.003);
-  EXPECT_DOUBLE_EQ(model.threshold(), model.hard_power(0.5, 1.0, 0.0, 100.0));
-  EXPECT_NEAR(model.threshold(), 0.5 / std::numbers::pi / 1e4, 1e-15);
+  const double rho_ref = LidarLinkBudget{}.reference_reflectivity;
+  EXPECT_DOUBLE_EQ(model.threshold(), model.hard_power(rho_ref, 1.0, 0.0, 100.0));
+  EXPECT_NEAR(model.threshold(), rho_ref / std::numbers::pi / 1e4, 1e-15);
   // Two-way Beer-Lambert at 905 nm: exp(-2 * 0.5 * tau_visible).
   EXPECT_NEAR(model.hard_power(0.5, 1.0, 2.0, 10.0) / model.hard_power(0.5, 1.0, 0.0, 10.0),
               std::exp(-2.0), 1e-12);
@@ -129,7 +130,7 @@ TEST(LidarEcho, ThresholdIsTheReferenceTargetAtMaxRange) {
 // the fraction of firings that return is Phi(margin_dB / sigma_dB), margin the link budget's.
 TEST(LidarSmoke, ReturnFractionFollowsTheLinkBudget) {
   const double R = 30.0, rho = 0.5, scale = 0.5;
-  for (double alpha_visible : {0.0, 0.05, 0.07, 0.075, 0.08, 0.1}) {
+  for (double alpha_visible : {0.0, 0.05, 0.1, 0.125, 0.135, 0.15}) {
     test::MockWorld world;
     sensors::Material m;
     m.reflectivity = static_cast<float>(rho);
@@ -143,9 +144,10 @@ TEST(LidarSmoke, ReturnFractionFollowsTheLinkBudget) {
     const auto scan = model.scan(0.0, still, Eigen::Isometry3d::Identity(), world);
     const double n = static_cast<double>(model.rays_per_scan());
     const double fraction = scan.points.size() / n;
-    // Independent link budget: P / P_min = (rho / 0.5) (100 / R)^2 exp(-2 scale alpha R).
+    // Independent link budget: P / P_min = (rho / rho_ref) (100 / R)^2 exp(-2 scale alpha R).
+    const double rho_ref = LidarLinkBudget{}.reference_reflectivity;
     const double margin_db =
-        10.0 * std::log10(rho / 0.5 * std::pow(100.0 / R, 2) * std::exp(-2.0 * scale * alpha_visible * R));
+        10.0 * std::log10(rho / rho_ref * std::pow(100.0 / R, 2) * std::exp(-2.0 * scale * alpha_visible * R));
     const double expected = 0.5 * std::erfc(-margin_db / 1.0 / std::sqrt(2.0));
     const double tol = 4.0 * std::sqrt(std::max(expected * (1.0 - expected), 1.0 / n) / n) + 1e-3;
     EXPECT_NEAR(fraction, expected, tol) << "alpha " << alpha_visible << " margin " << margin_db << " dB";
@@ -202,7 +204,7 @@ TEST(LidarSmoke, NearTargetsBeatTheBackscatter) {
 }
 
 // A dense cloud 3 m ahead returns from its front; the wall behind it is gone. (An optically thick
-// cloud at range R returns about smoke_backscatter / (2 pi R^2): with the calibrated 0.003 it
+// cloud at range R returns about smoke_backscatter / (2 pi R^2): with the calibrated 0.0006 it
 // stays under the threshold beyond about 5.5 m, the limit of this calibration.)
 TEST(LidarSmoke, ACloudAheadReturnsFromItsFront) {
   test::MockWorld world;

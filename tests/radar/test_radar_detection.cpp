@@ -178,7 +178,7 @@ TEST(RadarMultipath, GhostAppearsBehindASpecularWall) {
   }
   ASSERT_GT(ghosts, 20);
   ASSERT_GT(direct, 20);
-  // A few dB weaker than the direct returns (6 dB multipath loss and a longer path).
+  // A few dB weaker than the direct returns (two Fresnel bounces, 12 dB at this 70 deg incidence, plus 2 dB, and a longer path).
   EXPECT_LT(ghost_snr / ghosts, direct_snr / direct - 3.0);
   std::printf("ghosts %.1f per frame at %.1f dB mean SNR; direct %.1f per frame at %.1f dB\n",
               ghosts / 20.0, ghost_snr / ghosts, direct / 20.0, direct_snr / direct);

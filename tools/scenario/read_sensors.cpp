@@ -13,7 +13,7 @@ sensors::Mounting read_mounting(const YamlReader& r, sensors::Mounting m) {
 
 sensors::LidarConfig read_lidar(const YamlReader& r) {
   // Extensions: enabled, min_range (m, default 1), smoke_extinction_scale (905 nm vs visible,
-  // default 0.5), smoke_backscatter (default 0.003, see sensors/lidar_echo.hpp).
+  // default 0.5), smoke_backscatter (default 0.0006, see sensors/lidar_echo.hpp).
   r.expect_keys({"enabled", "rate", "min_range", "max_range", "range_noise", "position", "rpy_deg",
                  "smoke_extinction_scale", "smoke_backscatter"});
   sensors::LidarConfig c;
