@@ -1,0 +1,154 @@
+#include "fusion/deskew.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace afrlio::fusion {
+namespace {
+
+bool finite(const sensors::LidarPoint& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.time);
+}
+
+void check_extrinsic(const Eigen::Isometry3d& T, const char* name) {
+  if (!T.matrix().allFinite()) throw std::invalid_argument(std::string(name) + " is not finite");
+}
+
+// Per trajectory interval k, everything of
+//   y = R_lb R_e^T [R_k (Exp(w tau) x_b + tau^2 G2(w tau) f) + p_k + v_k tau + g tau^2/2 - p_e]
+//       - R_lb t_bl
+// that does not depend on the point: y = M (Exp(w tau) x_b + tau^2 G2(w tau) f) + c + d tau + e tau^2.
+struct IntervalMap {
+  Eigen::Matrix3d M;
+  Eigen::Vector3d w, f, c, d, e;
+  double t0;
+};
+
+}  // namespace
+
+void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& traj,
+                 const Eigen::Isometry3d& T_body_lidar, std::vector<sensors::LidarPoint>& out) {
+  check_extrinsic(T_body_lidar, "deskew_scan: T_body_lidar");
+  if (traj.empty()) throw std::invalid_argument("deskew_scan: the trajectory is empty");
+  out.assign(scan.points.begin(), scan.points.end());
+  if (scan.points.empty()) return;
+
+  // Range check once: the earliest and latest point times must be inside the trajectory.
+  float tmin = std::numeric_limits<float>::infinity(), tmax = -tmin;
+  for (const auto& p : scan.points) {
+    if (!finite(p)) continue;
+    tmin = std::min(tmin, p.time);
+    tmax = std::max(tmax, p.time);
+  }
+  const std::size_t k_end = traj.interval(scan.t_end);
+  if (!(tmin <= tmax)) return;  // nothing finite
+  const std::size_t k_first = traj.interval(scan.t_start + tmin);
+  const std::size_t k_last = traj.interval(scan.t_start + tmax);
+
+  const Eigen::Isometry3d T_we = traj.T_world_body(scan.t_end, k_end);
+  const Eigen::Matrix3d R_bl = T_body_lidar.linear();
+  const Eigen::Vector3d t_bl = T_body_lidar.translation();
+  const Eigen::Matrix3d A = R_bl.transpose() * T_we.linear().transpose();  // R_lb R_e^T
+  const Eigen::Vector3d c0 = -A * T_we.translation() - R_bl.transpose() * t_bl;
+
+  const auto& poses = traj.poses();
+  std::vector<IntervalMap> maps(k_last - k_first + 1);
+  for (std::size_t k = k_first; k <= k_last; ++k) {
+    const ImuPose& p = poses[k];
+    IntervalMap& m = maps[k - k_first];
+    m.M = A * p.R_world_body;
+    m.w = p.w_body;
+    m.f = p.f_body;
+    m.c = A * p.p_world_body + c0;
+    m.d = A * p.v_world;
+    m.e = 0.5 * A * p.g_world;
+    m.t0 = p.t;
+  }
+
+  // Points come in firing order: walk the intervals with a cursor, search only when time jumps.
+  std::size_t k = k_first;
+  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+    const sensors::LidarPoint& p = scan.points[i];
+    if (!finite(p)) continue;
+    const double t = scan.t_start + static_cast<double>(p.time);
+    while (k < k_last && t >= poses[k + 1].t) ++k;
+    while (k > k_first && t < poses[k].t) --k;
+    const IntervalMap& m = maps[k - k_first];
+    const double tau = t - m.t0;
+    const Eigen::Vector3d x_b = R_bl * Eigen::Vector3d(p.x, p.y, p.z) + t_bl;
+    const Eigen::Vector3d y =
+        m.M * exp_gamma2_apply(m.w * tau, x_b, tau * tau, m.f) + m.c + tau * (m.d + tau * m.e);
+    out[i].x = static_cast<float>(y.x());
+    out[i].y = static_cast<float>(y.y());
+    out[i].z = static_cast<float>(y.z());
+  }
+}
+
+void deskew_scan(const sensors::LidarScan& scan, const PoseAtTime& T_world_body,
+                 const Eigen::Isometry3d& T_body_lidar, std::vector<sensors::LidarPoint>& out) {
+  check_extrinsic(T_body_lidar, "deskew_scan: T_body_lidar");
+  if (!T_world_body) throw std::invalid_argument("deskew_scan: no pose function");
+  out.assign(scan.points.begin(), scan.points.end());
+  const Eigen::Isometry3d T_end_inv = (T_world_body(scan.t_end) * T_body_lidar).inverse();
+  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+    const sensors::LidarPoint& p = scan.points[i];
+    if (!finite(p)) continue;
+    const Eigen::Isometry3d T =
+        T_end_inv * T_world_body(scan.t_start + static_cast<double>(p.time)) * T_body_lidar;
+    const Eigen::Vector3d y = T * Eigen::Vector3d(p.x, p.y, p.z);
+    out[i].x = static_cast<float>(y.x());
+    out[i].y = static_cast<float>(y.y());
+    out[i].z = static_cast<float>(y.z());
+  }
+}
+
+Eigen::Isometry3d T_lidar_radar(const PoseAtTime& T_world_body, double t_radar, double t_lidar,
+                                const Eigen::Isometry3d& T_body_radar,
+                                const Eigen::Isometry3d& T_body_lidar) {
+  check_extrinsic(T_body_radar, "T_lidar_radar: T_body_radar");
+  check_extrinsic(T_body_lidar, "T_lidar_radar: T_body_lidar");
+  if (!T_world_body) throw std::invalid_argument("T_lidar_radar: no pose function");
+  // Radar frame at t_radar -> world -> LiDAR frame at t_lidar.
+  return (T_world_body(t_lidar) * T_body_lidar).inverse() * T_world_body(t_radar) * T_body_radar;
+}
+
+std::vector<DynamicRadarPoint> align_radar_points(const sensors::RadarScan& radar,
+                                                  std::span<const int> indices,
+                                                  std::span<const int> cluster,
+                                                  std::span<const double> radial_speed,
+                                                  const Eigen::Isometry3d& T_lr, double dt_radial) {
+  check_extrinsic(T_lr, "align_radar_points: T_lidar_radar");
+  const std::size_t n = radar.points.size();
+  if (cluster.size() != n || radial_speed.size() != n) {
+    std::ostringstream os;
+    os << "align_radar_points: cluster (" << cluster.size() << ") and radial_speed ("
+       << radial_speed.size() << ") must have one value per radar point (" << n << ")";
+    throw std::invalid_argument(os.str());
+  }
+  std::vector<DynamicRadarPoint> out;
+  out.reserve(indices.size());
+  for (int i : indices) {
+    if (i < 0 || static_cast<std::size_t>(i) >= n) {
+      throw std::invalid_argument("align_radar_points: index " + std::to_string(i) +
+                                  " is outside the radar scan");
+    }
+    const sensors::RadarPoint& rp = radar.points[i];
+    Eigen::Vector3d x(rp.x, rp.y, rp.z);
+    const double r = x.norm();
+    if (!x.allFinite() || !(r > 0.0)) continue;
+    const double s = radial_speed[i];
+    if (dt_radial != 0.0 && std::isfinite(s)) x += (s * dt_radial / r) * x;
+    DynamicRadarPoint d;
+    d.p_lidar = T_lr * x;
+    d.cluster = cluster[i];
+    d.radial_speed = std::isfinite(s) ? s : 0.0;
+    out.push_back(d);
+  }
+  return out;
+}
+
+}  // namespace afrlio::fusion

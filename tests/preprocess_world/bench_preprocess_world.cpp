@@ -1,0 +1,76 @@
+// Speed of the pre-processing on real simulator frames (issue 5 budgets: radar pre-processing
+// <= 1 ms per frame, deskew + dynamic removal <= 3 ms per scan): frames of crowd.yaml and
+// traffic.yaml recorded once from the bridge, then processed in a loop.
+#include <benchmark/benchmark.h>
+
+#include "tests/preprocess_world/preprocess_eval.hpp"
+
+namespace {
+
+using namespace afrlio;
+
+const worldtest::Recording& recording(int which) {
+  static const worldtest::Recording crowd = worldtest::record("crowd.yaml", 12, 12.0, {}, 4.0);
+  static const worldtest::Recording traffic = worldtest::record("traffic.yaml", 13, 12.0, {}, 4.0);
+  return which == 0 ? crowd : traffic;
+}
+
+void BM_RadarPreprocessWorld(benchmark::State& state) {
+  const auto& rec = recording(static_cast<int>(state.range(0)));
+  const fusion::RadarPreprocessor pre(fusion::RadarPreprocessConfig{}, rec.rig.T_body_radar);
+  std::size_t k = 0;
+  long points = 0;
+  for (auto _ : state) {
+    const auto& f = rec.radar[k++ % rec.radar.size()];
+    points += static_cast<long>(f.scan.points.size());
+    auto out = pre.process(f.scan, worldtest::imu_at(rec.imu, f.scan.t).gyro);
+    benchmark::DoNotOptimize(out);
+  }
+  state.counters["points_per_frame"] = double(points) / double(state.iterations());
+}
+BENCHMARK(BM_RadarPreprocessWorld)->Arg(0)->Arg(1)->ArgName("traffic")->Unit(benchmark::kMillisecond);
+
+void BM_LidarDeskewRemovalWorld(benchmark::State& state) {
+  const auto& rec = recording(static_cast<int>(state.range(0)));
+  const fusion::RadarPreprocessor pre(fusion::RadarPreprocessConfig{}, rec.rig.T_body_radar);
+  // Inputs prepared outside the loop: the radar frame before each scan and the IMU poses.
+  struct Input {
+    const worldtest::LidarRecord* lidar;
+    const worldtest::RadarRecord* radar;
+    fusion::RadarFrame frame;
+    fusion::PoseTrajectory traj;
+  };
+  std::vector<Input> inputs;
+  std::size_t r = 0;
+  for (const auto& l : rec.lidar) {
+    while (r + 1 < rec.radar.size() && rec.radar[r + 1].scan.t <= l.scan.t_end) ++r;
+    if (rec.radar[r].scan.t > l.scan.t_end) continue;
+    const double t0 = std::min(l.scan.t_start, rec.radar[r].scan.t) - 0.01;
+    const auto b0 = rec.sim.trajectory->at(t0);
+    fusion::ImuState x0;
+    x0.t = t0;
+    x0.R_world_body = b0.q_world_body.toRotationMatrix();
+    x0.p_world_body = b0.p_world_body;
+    x0.v_world = b0.v_world;
+    std::vector<sensors::ImuSample> samples;
+    for (const auto& s : rec.imu)
+      if (s.t >= t0 && s.t <= l.scan.t_end + 0.02) samples.push_back(s);
+    inputs.push_back({&l, &rec.radar[r], pre.process(rec.radar[r].scan, samples.front().gyro),
+                      fusion::PoseTrajectory::from_imu(x0, samples, l.scan.t_end)});
+  }
+  fusion::LidarPreprocessResult out;
+  const fusion::DynamicRemovalConfig config;
+  std::size_t k = 0;
+  long points = 0;
+  for (auto _ : state) {
+    const auto& in = inputs[k++ % inputs.size()];
+    points += static_cast<long>(in.lidar->scan.points.size());
+    fusion::preprocess_lidar(in.lidar->scan, in.traj, &in.radar->scan, &in.frame,
+                             rec.rig.T_body_lidar, rec.rig.T_body_radar, config, out);
+    benchmark::DoNotOptimize(out.filtered.data());
+  }
+  state.counters["points_per_scan"] = double(points) / double(state.iterations());
+}
+BENCHMARK(BM_LidarDeskewRemovalWorld)->Arg(0)->Arg(1)->ArgName("traffic")->Unit(benchmark::kMillisecond);
+
+}  // namespace
