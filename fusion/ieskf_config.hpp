@@ -56,6 +56,9 @@ struct VoxelMapConfig {
   double local_half_extent = 150.0;  // m; cells farther than this (per axis) are deleted
   // The deletion pass runs when the region centre has moved farther than this since the last pass.
   double region_update_distance = 10.0;  // m
+  // true: an occupied leaf keeps the first point it received instead of the one nearest its
+  // centre (which pulls a noisy surface towards the leaf centres; fusion/odometry.hpp).
+  bool keep_first = false;
 };
 
 // Static start (gravity direction, gyro bias) from a window of IMU samples.

@@ -100,6 +100,7 @@ bool VoxelMap::insert_point(const Eigen::Vector3d& p) {
     ++num_points_;
     return true;
   }
+  if (config_.keep_first) return false;
   const Eigen::Vector3f centre = ((leaf->cast<double>().array() + 0.5) * config_.leaf_size).matrix().cast<float>();
   if ((pf - centre).squaredNorm() < (stored - centre).squaredNorm()) {
     stored = pf;

@@ -1,0 +1,47 @@
+#include "fusion/odometry_downsample.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace afrlio::fusion {
+
+NearestToCentroidDownsampler::NearestToCentroidDownsampler(double leaf_size) {
+  if (!(leaf_size > 0.0) || !std::isfinite(leaf_size)) {
+    throw std::invalid_argument("NearestToCentroidDownsampler: leaf_size must be positive, got " +
+                                std::to_string(leaf_size) + " m.");
+  }
+  inv_leaf_ = 1.0 / leaf_size;
+}
+
+void NearestToCentroidDownsampler::apply(std::span<const Eigen::Vector3d> in, std::vector<Eigen::Vector3d>& out) {
+  index_.clear();
+  voxels_.clear();
+  slot_of_point_.assign(in.size(), std::numeric_limits<std::uint32_t>::max());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const auto c = VoxelKey::coords(in[i], inv_leaf_);
+    if (!c) continue;
+    const auto [slot, inserted] = index_.insert(VoxelKey::pack(*c), static_cast<std::uint32_t>(voxels_.size()));
+    if (inserted) voxels_.emplace_back();
+    Voxel& v = voxels_[*slot];
+    v.sum += in[i];
+    ++v.count;
+    slot_of_point_[i] = *slot;
+  }
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const std::uint32_t s = slot_of_point_[i];
+    if (s == std::numeric_limits<std::uint32_t>::max()) continue;
+    Voxel& v = voxels_[s];
+    const double d2 = (in[i] - v.sum / v.count).squaredNorm();
+    if (v.best < 0 || d2 < v.best_d2) {
+      v.best = static_cast<int>(i);
+      v.best_d2 = d2;
+    }
+  }
+  out.clear();
+  out.reserve(voxels_.size());
+  for (const Voxel& v : voxels_) out.push_back(in[static_cast<std::size_t>(v.best)]);
+}
+
+}  // namespace afrlio::fusion

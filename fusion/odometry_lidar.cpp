@@ -1,0 +1,202 @@
+// LiDAR scans in the odometry front end (paper III-B and III-C): gate, deskew, radar-assisted
+// dynamic removal (equation 2), features and the degradation test, downsampling, the iterated
+// point-to-plane update (equation 4) and the map insertion.
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include "fusion/odometry_impl.hpp"
+
+namespace afrlio::fusion {
+namespace {
+
+// Below this many map points a scan is inserted without an update (the first scan).
+constexpr std::size_t kMinMapPoints = 100;
+
+bool finite_point(const sensors::LidarPoint& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.time);
+}
+
+}  // namespace
+
+std::optional<FrameEstimate> Odometry::Impl::add_lidar(const sensors::LidarScan& scan,
+                                                       LidarFrameReport& report) {
+  report = LidarFrameReport{};
+  report.t = scan.t_end;
+  report.points_in = scan.points.size();
+  report.removed.assign(scan.points.size(), 0);
+  if (!accept_stamp(scan.t_end, last_lidar_t)) {
+    ++counters.lidar_rejected;
+    return std::nullopt;
+  }
+  if (!filter) return std::nullopt;
+  if (scan.points.empty()) ++counters.lidar_empty;
+  const double t = std::max(scan.t_end, t_filter);
+  propagate_to(t);
+  if (uses_lidar()) {
+    try {
+      process_lidar(scan, report);
+    } catch (const std::exception&) {
+      ++counters.lidar_errors;  // the scan is skipped; the filter keeps its state
+    }
+    guard_filter();
+  }
+  return estimate(t);
+}
+
+std::size_t Odometry::Impl::gate_lidar_points(const sensors::LidarScan& scan, LidarFrameReport& report) {
+  const LidarInputConfig& in = config.lidar_input;
+  double t_start = scan.t_start;
+  if (!std::isfinite(t_start) || t_start > scan.t_end) t_start = scan.t_end;
+  const double span = scan.t_end - t_start;
+  gated.t_start = t_start;
+  gated.t_end = scan.t_end;
+  gated.points.clear();
+  gated_index.clear();
+  const double min2 = in.min_range * in.min_range, max2 = in.max_range * in.max_range;
+  const double near2 = config.degradation.near_range * config.degradation.near_range;
+  std::size_t dropped = 0, near = 0;
+  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+    const sensors::LidarPoint& p = scan.points[i];
+    if (!finite_point(p)) {
+      ++counters.nan_points;
+      ++dropped;
+      continue;
+    }
+    const double r2 = double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z;
+    if (r2 < min2 || r2 > max2 || p.time < -in.time_slack || p.time > span + in.time_slack) {
+      ++dropped;
+      continue;
+    }
+    gated.points.push_back(p);
+    gated_index.push_back(static_cast<int>(i));
+    near += r2 < near2 ? 1 : 0;
+  }
+  report.points_dropped = dropped;
+  report.near_ratio = gated.points.empty() ? 0.0 : double(near) / double(gated.points.size());
+  return gated.points.size();
+}
+
+void Odometry::Impl::remove_dynamic(const PoseTrajectory* trajectory, double t_end, LidarFrameReport& report) {
+  const DynamicRadar& dr = dynamic_radar;
+  const bool usable = uses_radar() && trajectory != nullptr && dr.valid && !dr.indices.empty() &&
+                      t_end - dr.t <= config.lidar_input.max_radar_age && dr.t <= t_end + 0.05;
+  if (!usable) {
+    kept.swap(deskewed);
+    return;
+  }
+  // The radar frame moved to the LiDAR frame at the scan end with the IMU (paper III-B).
+  const PoseAtTime pose = [trajectory](double t) { return trajectory->T_world_body(t); };
+  const Eigen::Isometry3d T_lr =
+      T_lidar_radar(pose, dr.t, t_end, extrinsics.T_body_radar, extrinsics.T_body_lidar);
+  const double dt_radial = config.dynamic_removal.predict_radial_motion ? t_end - dr.t : 0.0;
+  const auto aligned = align_radar_points(dr.scan, dr.indices, dr.cluster, dr.radial_speed, T_lr, dt_radial);
+  const DynamicRemovalResult result =
+      remove_dynamic_points(deskewed, aligned, extrinsics.T_body_lidar, config.dynamic_removal);
+  for (std::size_t j = 0; j < result.removed.size() && j < gated_index.size(); ++j) {
+    if (result.removed[j] != 0) report.removed[static_cast<std::size_t>(gated_index[j])] = 1;
+  }
+  report.points_removed = result.n_removed;
+  keep_static_points(deskewed, result, kept);
+}
+
+void Odometry::Impl::insert_lidar(const NavState& x) {
+  const Eigen::Matrix3d R_world_lidar = x.R_world_body * extrinsics.T_body_lidar.linear();
+  const Eigen::Vector3d p_world_lidar = x.R_world_body * extrinsics.T_body_lidar.translation() + x.p_world_body;
+  // With LidarInputConfig::map_first_wins the map keeps the first point of each leaf
+  // (VoxelMapConfig::keep_first, set by the constructor).
+  world_points.resize(scan_ds.size());
+  for (std::size_t i = 0; i < scan_ds.size(); ++i) world_points[i] = R_world_lidar * scan_ds[i] + p_world_lidar;
+  lidar_map.insert(world_points);
+  lidar_map.update_region(x.p_world_body);
+}
+
+void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameReport& report) {
+  const std::size_t n_gated = gate_lidar_points(scan, report);
+
+  // Deskew to the scan end with the IMU; the trajectory also covers the latest radar frame.
+  double t_from = gated.t_start;
+  if (dynamic_radar.valid) t_from = std::min(t_from, std::max(dynamic_radar.t, gated.t_end - 1.0));
+  PoseTrajectory trajectory;
+  const bool have_trajectory = n_gated > 0 && config.lidar_input.deskew && history.trajectory(t_from, gated.t_end, 0.2, trajectory);
+  if (have_trajectory) {
+    deskew_scan(gated, trajectory, extrinsics.T_body_lidar, deskewed);
+  } else {
+    deskewed.assign(gated.points.begin(), gated.points.end());
+  }
+
+  remove_dynamic(have_trajectory ? &trajectory : nullptr, gated.t_end, report);
+
+  const LidarFeatures features = extract_features(kept, config.features);
+  report.feature_ratio = features.feature_ratio();
+
+  xyz.resize(kept.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) xyz[i] = Eigen::Vector3d(kept[i].x, kept[i].y, kept[i].z);
+  if (config.lidar_input.keep_measured_points) {
+    point_downsampler.apply(xyz, scan_ds);
+  } else {
+    downsampler.apply(xyz, scan_ds);
+  }
+  report.points_used = scan_ds.size();
+
+  // The iterated update on a copy: committed under the policy, the "shadow" otherwise.
+  const bool map_ready = lidar_map.size() >= kMinMapPoints;
+  DegradationEvidence evidence;
+  evidence.points = scan_ds.size();
+  evidence.near_ratio = report.near_ratio;
+  evidence.feature_ratio = report.feature_ratio;
+  evidence.match_ratio = 1.0;  // nothing to test against yet: healthy
+  evidence.min_normalized_eigenvalue = 1.0;
+  std::optional<Ieskf> trial;
+  if (map_ready && !scan_ds.empty()) {
+    lidar_model.set_scan(scan_ds, extrinsics.T_body_lidar);
+    trial.emplace(*filter);
+    trial->update(lidar_model);
+    report.matched = lidar_model.matched();
+    report.match_ratio = double(report.matched) / double(scan_ds.size());
+    if (config.degeneracy_from_scan) {
+      scan_map.clear();
+      scan_map.insert(scan_ds);
+      report.min_normalized_eigenvalue = min_normalized_eigenvalue(LidarPlaneModel::scan_normal_scatter(
+          scan_map, scan_ds, config.point_to_plane, config.degeneracy_min_planarity, config.degeneracy_stride));
+    } else {
+      report.min_normalized_eigenvalue = min_normalized_eigenvalue(lidar_model.normal_scatter());
+    }
+    evidence.match_ratio = report.match_ratio;
+    evidence.min_normalized_eigenvalue = report.min_normalized_eigenvalue;
+  }
+
+  // Degradation: the hysteresis state only drives afrlio; the others just report.
+  const DegradationVerdict verdict =
+      config.method == Method::kAfrlio ? detector.update(evidence) : detector.assess(evidence);
+  report.degraded = verdict.frame_degraded;
+  report.degradation_score = verdict.score;
+  if (config.method == Method::kAfrlio && verdict.changed) {
+    mode = verdict.degraded ? Mode::kRadar : Mode::kLidar;
+    ++counters.switches;
+  }
+
+  // afrlio trusts only healthy frames; lio and lrio use every scan (FAST-LIO2's behaviour).
+  const bool afrlio = config.method == Method::kAfrlio;
+  const bool commit = trial && lidar_updates() && (!afrlio || !verdict.frame_degraded);
+  if (commit) {
+    *filter = *trial;
+    report.update_applied = true;
+  }
+
+  // Map: lio/lrio insert every scan at the updated pose. afrlio inserts scans that are not
+  // smoke-like (enough voxels, few near returns, features and map matches; a featureless
+  // geometry is fine) at the updated or shadow pose, so the LiDAR submap follows the robot in
+  // radar mode too.
+  const DegradationConfig& dc = config.degradation;
+  const bool smoke_like = static_cast<int>(evidence.points) < dc.min_points ||
+                          evidence.near_ratio > dc.max_near_ratio ||
+                          evidence.feature_ratio < dc.min_feature_ratio ||
+                          evidence.match_ratio < dc.min_match_ratio;
+  if (scan_ds.empty()) return;
+  if (!map_ready || !afrlio || !smoke_like) {
+    insert_lidar(commit || !trial ? filter->state() : trial->state());
+  }
+}
+
+}  // namespace afrlio::fusion

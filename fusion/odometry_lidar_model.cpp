@@ -1,0 +1,174 @@
+#include "fusion/odometry_lidar_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+
+namespace afrlio::fusion {
+
+namespace {
+
+// Below this middle eigenvalue (m^2) the neighbours are on a line (fit_plane()'s test).
+constexpr double kMinSpread = 1e-4;
+
+// n n^T of a fitted plane less the expected tilt of its normal by the noise: variance
+// sigma^2 / (k l) towards each in-plane axis (the slope of a k-point least-squares fit), which
+// adds that much along the axis to E[n n^T].
+Eigen::Matrix3d debiased_normal_outer(const LidarPlaneModel::PlaneFit& f, const PointToPlaneConfig& config) {
+  const double var_fit = std::max(f.plane.rms * f.plane.rms, config.range_sigma * config.range_sigma) / f.count;
+  return f.plane.normal * f.plane.normal.transpose() - (var_fit / f.l_mid) * f.e_mid * f.e_mid.transpose() -
+         (var_fit / f.l_max) * f.e_max * f.e_max.transpose();
+}
+
+}  // namespace
+
+Eigen::Matrix3d LidarPlaneModel::scan_normal_scatter(const VoxelMap& scan_map, std::span<const Eigen::Vector3d> points,
+                                                     const PointToPlaneConfig& config, double min_planarity,
+                                                     int stride) {
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  Neighbours nb;
+  const std::size_t step = static_cast<std::size_t>(std::max(stride, 1));
+  for (std::size_t i = 0; i < points.size(); i += step) {
+    const Eigen::Vector3d& p = points[i];
+    scan_map.knn(p, config.neighbours, config.max_neighbour_distance, nb);
+    const auto f = fit(nb, config, min_planarity);
+    if (f) scatter.noalias() += debiased_normal_outer(*f, config);
+  }
+  return scatter;
+}
+
+LidarPlaneModel::LidarPlaneModel(const VoxelMap& map, const PointToPlaneConfig& config, double min_planarity,
+                                 double scatter_min_planarity, bool plane_uncertainty)
+    : map_(map),
+      config_(config),
+      min_planarity_(min_planarity),
+      scatter_min_planarity_(scatter_min_planarity),
+      plane_uncertainty_(plane_uncertainty) {
+  if (config.neighbours < 3 || config.neighbours > Neighbours::kMax) {
+    throw std::invalid_argument("LidarPlaneModel: neighbours must be 3.." + std::to_string(Neighbours::kMax) +
+                                ", got " + std::to_string(config.neighbours) + ".");
+  }
+  if (!(config.max_neighbour_distance > 0.0) || !(config.max_plane_distance > 0.0) ||
+      !(config.range_sigma >= 0.0) || !(config.min_sigma > 0.0) || !(config.gate_scale > 0.0) ||
+      !(min_planarity >= 0.0 && min_planarity <= 1.0) ||
+      !(scatter_min_planarity >= 0.0 && scatter_min_planarity <= min_planarity)) {
+    throw std::invalid_argument(
+        "LidarPlaneModel: distances, min_sigma and gate_scale must be positive, range_sigma >= 0, "
+        "min_planarity in [0, 1] and scatter_min_planarity in [0, min_planarity].");
+  }
+}
+
+std::optional<LidarPlaneModel::PlaneFit> LidarPlaneModel::fit(const Neighbours& nb, const PointToPlaneConfig& config,
+                                                              double min_planarity) {
+  const int n = nb.count;
+  if (n < std::max(config.neighbours, 3)) return std::nullopt;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n; ++i) c += nb.points[i].cast<double>();
+  c /= n;
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = nb.points[i].cast<double>() - c;
+    S.noalias() += d * d.transpose();
+  }
+  S /= n;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(S);  // ascending
+  if (es.info() != Eigen::Success) return std::nullopt;
+  const Eigen::Vector3d l = es.eigenvalues();
+  if (!(l(1) > kMinSpread) || !(l(1) >= min_planarity * l(2))) return std::nullopt;
+  PlaneFit f;
+  f.plane.normal = es.eigenvectors().col(0).normalized();
+  f.plane.offset = -f.plane.normal.dot(c);
+  double sum2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double dist = f.plane.normal.dot(nb.points[i].cast<double>()) + f.plane.offset;
+    if (std::abs(dist) > config.max_plane_distance) return std::nullopt;
+    sum2 += dist * dist;
+  }
+  f.plane.rms = std::sqrt(sum2 / n);
+  f.centroid = c;
+  f.e_mid = es.eigenvectors().col(1);
+  f.e_max = es.eigenvectors().col(2);
+  f.l_mid = l(1);
+  f.l_max = l(2);
+  f.count = n;
+  f.planarity = l(1) / l(2);
+  return f;
+}
+
+double LidarPlaneModel::variance(const PlaneFit& f, const Eigen::Vector3d& p_world, const Eigen::Vector3d& u_world,
+                                 const PointToPlaneConfig& config, bool plane_uncertainty) {
+  const double along_normal = f.plane.normal.dot(u_world);
+  const double map_var = std::max(f.plane.rms * f.plane.rms, config.min_sigma * config.min_sigma);
+  const Eigen::Vector3d d = p_world - f.centroid;
+  const double d_mid = d.dot(f.e_mid), d_max = d.dot(f.e_max);
+  const double plane_var = map_var * (1.0 + d_mid * d_mid / f.l_mid + d_max * d_max / f.l_max) / f.count;
+  return along_normal * along_normal * config.range_sigma * config.range_sigma + map_var +
+         (plane_uncertainty ? plane_var : 0.0);
+}
+
+void LidarPlaneModel::set_scan(std::span<const Eigen::Vector3d> points_sensor,
+                               const Eigen::Isometry3d& T_body_sensor) {
+  points_.clear();
+  points_.reserve(points_sensor.size());
+  const Eigen::Matrix3d R_body_sensor = T_body_sensor.linear();
+  for (const Eigen::Vector3d& p : points_sensor) {
+    const double range = p.norm();
+    if (!std::isfinite(range) || range < 1e-6) continue;
+    points_.push_back(ScanPoint{T_body_sensor * p, R_body_sensor * (p / range), range});
+  }
+  matches_.assign(points_.size(), Match{});
+  associated_ = false;
+  matched_ = 0;
+  pose_information_.setZero();
+  normal_scatter_.setZero();
+}
+
+void LidarPlaneModel::associate(const NavState& x) {
+  Neighbours nb;
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const Eigen::Vector3d q = x.R_world_body * points_[i].p_body + x.p_world_body;
+    map_.knn(q, config_.neighbours, config_.max_neighbour_distance, nb);
+    const auto f = fit(nb, config_, scatter_min_planarity_);
+    matches_[i].valid = f.has_value();
+    if (f) matches_[i].fit = *f;
+  }
+  associated_at_ = x;
+  associated_ = true;
+}
+
+void LidarPlaneModel::linearize(const NavState& x, int iteration, NormalEquations& eq) {
+  bool search = iteration == 0 || !associated_;
+  if (!search) {
+    const StateVector moved = x.boxminus(associated_at_);
+    search = moved.segment<3>(StateIndex::kPos).norm() > config_.reassociate_translation ||
+             moved.segment<3>(StateIndex::kRot).norm() > config_.reassociate_rotation;
+  }
+  if (search) associate(x);
+
+  matched_ = 0;
+  pose_information_.setZero();
+  normal_scatter_.setZero();
+  Eigen::Matrix<double, 1, 6> J;
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    if (!matches_[i].valid) continue;
+    const PlaneFit& f = matches_[i].fit;
+    const double r = point_to_plane_residual(x, points_[i].p_body, f.plane, &J);
+    if (!(std::abs(r) < config_.gate_scale * std::sqrt(points_[i].range))) continue;  // also NaN
+    // Less the fit noise, so that a plain tunnel's scatter tends to zero along its axis as the
+    // simulator's truth on the true normals does, instead of to the noise floor.
+    normal_scatter_.noalias() += debiased_normal_outer(f, config_);
+    if (f.planarity < min_planarity_) continue;  // the degeneracy test only
+    const Eigen::Vector3d p_world = x.R_world_body * points_[i].p_body + x.p_world_body;
+    const double inv_var =
+        1.0 / variance(f, p_world, x.R_world_body * points_[i].ray_body, config_, plane_uncertainty_);
+    eq.add_pose_row(r, J, inv_var);
+    pose_information_.noalias() += J.transpose() * inv_var * J;
+    ++matched_;
+  }
+}
+
+}  // namespace afrlio::fusion
