@@ -16,6 +16,13 @@ target_compile_definitions(afrlio_tools PUBLIC
   AFRLIO_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   AFRLIO_INSTALL_ASSETS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/afrlio/assets")
 afrlio_target_options(afrlio_tools)
+# Offscreen rendering (tools/render): OSMesa's software OpenGL (no display, no GPU), FreeType
+# for text and libpng for the files.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(Freetype REQUIRED)
+find_package(PNG REQUIRED)
+target_link_libraries(afrlio_tools PRIVATE PkgConfig::OSMESA Freetype::Freetype PNG::PNG)
 
 add_executable(afrlio main.cpp)
 target_link_libraries(afrlio PRIVATE afrlio_tools)

@@ -1,0 +1,14 @@
+#pragma once
+// The world of a scenario seen from above, for trajectory.png: smoke shaded by its optical depth
+// (opacity from exp(-extinction * height)), buildings (boxes, meshes' footprints), poles, tunnels
+// (walls and a translucent roof) and actors (footprint at the start, dashed path).
+#include "sim/config.hpp"
+#include "tools/render/canvas.hpp"
+#include "tools/render/map_view.hpp"
+
+namespace afrlio::tools {
+
+// Draws into `canvas` through `view`. Throws RenderInputError when a mesh file cannot be read.
+void draw_world_from_above(Canvas& canvas, const MapView& view, const sim::WorldConfig& world);
+
+}  // namespace afrlio::tools
