@@ -21,5 +21,7 @@ world:
     - {shape: box, size: [0.6, 0.6, 1.8], waypoints: [[15, 4], [35, 4]], speed: 1.4, loop: true}
 
 trajectory:
-  waypoints: [[0, 0], [40, 0], [70, 0], [130, 0], [170, 0]]
+  # A bend at the start: a straight path would leave the APE alignment (SE(3) Umeyama)
+  # undetermined about its line, as evo refuses it.
+  waypoints: [[-10, -25], [0, 0], [40, 0], [70, 0], [130, 0], [170, 0]]
   speed: 3.0

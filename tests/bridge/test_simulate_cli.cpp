@@ -56,7 +56,9 @@ TEST(SimulateCli, WritesTheDataset) {
   for (std::size_t i = 0; i < cloud.rows(); ++i) {
     ASSERT_LE(cloud.at(i, 4), 15.0);
     ASSERT_GE(cloud.at(i, 5), 0.0);
-    ASSERT_LT(cloud.at(i, 5), 0.1);
+    // One rotation at 10 Hz (0.1 s) holds 1809 firings of 55.296 us, the last one ending
+    // 15 x 2.304 us after it starts: a point's time reaches just past 0.1 s.
+    ASSERT_LT(cloud.at(i, 5), 1809 * 55.296e-6);
     // range_true agrees with the measured range to the noise (3 cm x 6 sigma) for solid returns.
     if (truth.at(i, 0) != 2) {
       const double r = std::sqrt(cloud.at(i, 0) * cloud.at(i, 0) + cloud.at(i, 1) * cloud.at(i, 1) +

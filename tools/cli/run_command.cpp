@@ -1,73 +1,80 @@
+#include <atomic>
+#include <csignal>
+#include <iostream>
 #include <memory>
 #include <string>
 
-#include "tools/cli/not_built.hpp"
+#include "tools/cli/commands.hpp"
+#include "tools/render/render_run.hpp"
+#include "tools/run/run_pipeline.hpp"
+#include "tools/scenario/loader.hpp"
 
 namespace afrlio::tools {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+}  // namespace
 
 void register_run(CLI::App& app, CommandResult& result) {
   struct Args {
     std::string scenario, method = "afrlio", gps = "adaptive", out;
     long long seed = -1;
+    double duration = -1.0;
     bool no_render = false, quiet = false;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("run", "Simulate a scenario, feed every sensor to the fusion "
                                         "library and write a run folder");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required();
-  cmd->add_option("--method", args->method, "afrlio | lio | rio | lrio")
+  cmd->add_option("--method", args->method, "afrlio | lio | rio | lrio (default afrlio)")
       ->check(CLI::IsMember({"afrlio", "lio", "rio", "lrio"}));
-  cmd->add_option("--gps", args->gps, "adaptive | threshold | constant | off")
+  cmd->add_option("--gps", args->gps, "adaptive | threshold | constant | off (default adaptive)")
       ->check(CLI::IsMember({"adaptive", "threshold", "constant", "off"}));
-  cmd->add_option("--seed", args->seed, "Seed (overrides the scenario's)");
+  cmd->add_option("--seed", args->seed, "Seed (overrides the scenario's)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", args->out, "Run folder (default runs/<scenario>-<method>-<gps>-<seed>)");
+  cmd->add_option("--duration", args->duration, "Only the first S seconds of the scenario")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-render", args->no_render, "Do not draw the images");
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
-  cmd->callback([&result] { report_not_built(result, "run", 8); });
-}
-
-void register_compare(CLI::App& app, CommandResult& result) {
-  struct Args {
-    std::string scenario, out;
-    int runs = 5, jobs = 2;
-    bool quiet = false;
-  };
-  auto args = std::make_shared<Args>();
-  auto* cmd = app.add_subcommand("compare", "Run every method and GPS policy on the same seeds and "
-                                            "print the APE / RPE table");
-  cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required();
-  cmd->add_option("--runs", args->runs, "Seeds per configuration");
-  cmd->add_option("--jobs", args->jobs, "Parallel jobs");
-  cmd->add_option("--out", args->out, "Output folder");
-  cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
-  cmd->callback([&result] { report_not_built(result, "compare", 8); });
-}
-
-void register_montecarlo(CLI::App& app, CommandResult& result) {
-  struct Args {
-    std::string scenario, method = "afrlio", gps = "adaptive", out;
-    int runs = 0, jobs = 2;
-    long long seed_base = 0;
-    bool quiet = false;
-  };
-  auto args = std::make_shared<Args>();
-  auto* cmd = app.add_subcommand("montecarlo", "N seeded runs in parallel with summary statistics");
-  cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required();
-  cmd->add_option("--runs", args->runs, "Number of runs")->required();
-  cmd->add_option("--jobs", args->jobs, "Parallel jobs");
-  cmd->add_option("--method", args->method, "afrlio | lio | rio | lrio");
-  cmd->add_option("--gps", args->gps, "adaptive | threshold | constant | off");
-  cmd->add_option("--seed-base", args->seed_base, "First seed");
-  cmd->add_option("--out", args->out, "Output folder");
-  cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
-  cmd->callback([&result] { report_not_built(result, "montecarlo", 8); });
-}
-
-void register_render(CLI::App& app, CommandResult& result) {
-  auto rundir = std::make_shared<std::string>();
-  auto* cmd = app.add_subcommand("render", "(Re)draw the images of a run folder offscreen");
-  cmd->add_option("rundir", *rundir, "Run folder")->required();
-  cmd->callback([&result] { report_not_built(result, "render", 9); });
+  cmd->callback([args, &result] {
+    RunOptions opt;
+    opt.scenario = args->scenario;
+    parse_method(args->method, opt.method);
+    parse_gps_policy(args->gps, opt.gps);
+    opt.seed = args->seed;
+    opt.out = args->out;
+    opt.render = !args->no_render;
+    opt.quiet = args->quiet;
+    opt.duration = args->duration;
+    opt.stop = &g_stop;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    try {
+      const RunOutcome out = run_scenario(opt);
+      if (out.interrupted) {
+        std::cerr << "afrlio run: interrupted; " << out.folder.string()
+                  << " is marked INCOMPLETE\n";
+        result.exit_code = kExitFailure;
+        return;
+      }
+      if (opt.render) render_run(out.folder);
+      const auto& m = out.metrics;
+      if (!opt.quiet)
+        std::cerr << "afrlio run: " << out.folder.string() << ": APE " << m["ape_rmse_m"].dump()
+                  << " m, RPE " << m["rpe_rmse_m"].dump() << " m, "
+                  << m["timing"]["realtime_factor"].dump() << " x real time\n";
+      result.exit_code = kExitOk;
+    } catch (const ScenarioError& e) {
+      std::cerr << e.what() << "\n";
+      result.exit_code = kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "afrlio run: " << e.what() << "\n";
+      result.exit_code = kExitFailure;
+    }
+  });
 }
 
 }  // namespace afrlio::tools

@@ -1,0 +1,45 @@
+#include "tools/run/batch_setup.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+#include "sim/bridge.hpp"
+#include "tools/scenario/simulation.hpp"
+
+namespace afrlio::tools {
+
+CheckedScenario check_scenario(const std::filesystem::path& file, double duration_arg) {
+  Simulation sim = load_simulation(file);
+  CheckedScenario c;
+  c.name = sim.scenario.name;
+  c.seed = sim.seed;
+  c.duration_s = duration_arg > 0 ? std::min(duration_arg, sim.scenario.duration)
+                                  : sim.scenario.duration;
+  try {
+    // The sensor rig as the runs will build it (it checks the sensor configuration).
+    sim::Bridge bridge(*sim.world, *sim.trajectory, sim.scenario.sensors, sim.seed, c.duration_s);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(file.string() + ": sensors: " + e.what());
+  }
+  return c;
+}
+
+void require_positive(const std::string& name, long long value) {
+  if (value < 1)
+    throw std::invalid_argument("--" + name + " must be at least 1, not " +
+                                std::to_string(value));
+}
+
+std::vector<std::uint64_t> seed_range(std::uint64_t base, long long n) {
+  require_positive("runs", n);
+  // `afrlio run --seed` takes a long long.
+  if (base > std::uint64_t(std::numeric_limits<long long>::max()) - std::uint64_t(n - 1))
+    throw std::invalid_argument("--seed-base " + std::to_string(base) + " + --runs " +
+                                std::to_string(n) + " overflows the seed range");
+  std::vector<std::uint64_t> seeds;
+  for (long long i = 0; i < n; ++i) seeds.push_back(base + std::uint64_t(i));
+  return seeds;
+}
+
+}  // namespace afrlio::tools
