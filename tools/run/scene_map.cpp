@@ -39,6 +39,7 @@ void SceneMap::add_lidar(const sensors::LidarScan& scan, const sensors::LidarSca
 }
 
 void SceneMap::add_radar(const sensors::RadarScan& scan) {
+  if (radar_frames_++ % config_.radar_every != 0) return;
   const Eigen::Isometry3d T_world_radar = trajectory_.at(scan.t).T_world_body() * T_body_radar_;
   for (const auto& q : scan.points) insert(T_world_radar * Eigen::Vector3d(q.x, q.y, q.z), 3);
 }

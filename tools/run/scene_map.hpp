@@ -22,6 +22,7 @@ struct SceneMapConfig {
   std::size_t max_points = 400000;     // beyond this, new points are ignored
   int lidar_every = 5;                 // every Nth LiDAR scan enters the map
   int point_stride = 3;                // every Nth point of such a scan
+  int radar_every = 5;                 // every Nth radar frame (a few hundred points each)
 };
 
 class SceneMap {
@@ -46,6 +47,7 @@ class SceneMap {
   Eigen::Isometry3d T_body_lidar_, T_body_radar_;
   SceneMapConfig config_;
   int lidar_scans_ = 0;
+  int radar_frames_ = 0;
   std::unordered_set<std::uint64_t> occupied_;
   std::vector<Point> points_;
 };
