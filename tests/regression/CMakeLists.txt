@@ -1,0 +1,9 @@
+# Scenario regressions (issue 8, item 5): the paper's orderings end to end with `afrlio run` on
+# the bundled scenarios, fixed seeds; a regression of any figure fails the suite.
+find_package(nlohmann_json 3 REQUIRED)
+afrlio_add_test(NAME regression_smoke_table
+  SOURCES test_paper_smoke.cpp
+  LIBS nlohmann_json::nlohmann_json
+  LABELS scenario TIMEOUT 600)
+target_include_directories(regression_smoke_table PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(regression_smoke_table afrlio)
