@@ -30,6 +30,12 @@ void validate(const OdometryConfig& c) {
     throw std::invalid_argument("Odometry: degeneracy_stride must be at least 1, got " +
                                 std::to_string(c.degeneracy_stride) + ".");
   }
+  if (c.doppler_readmit_after < 0 || !(c.doppler_readmit_max_sigma > 0.0) ||
+      !(c.doppler_readmit_max_inflation >= 1.0)) {
+    throw std::invalid_argument(
+        "Odometry: doppler_readmit_after must be >= 0, doppler_readmit_max_sigma positive and "
+        "doppler_readmit_max_inflation at least 1.");
+  }
   if (!(c.doppler_chi2_gate > 0.0) || !(c.imu_gap_periods > 1.0) || !(c.max_stamp_lag >= 0.0)) {
     throw std::invalid_argument(
         "Odometry: doppler_chi2_gate must be positive, imu_gap_periods above 1 and max_stamp_lag >= 0.");

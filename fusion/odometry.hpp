@@ -106,6 +106,20 @@ struct OdometryConfig {
   // The Doppler ego velocity is used only if its innovation passes this chi-square gate
   // (3 dof, 99.9%) against the prediction; a frame dominated by moving targets fails it.
   double doppler_chi2_gate = 16.27;
+  // After this many consecutive gate failures the filter, not the sensor, is taken to be wrong
+  // (a moving crowd fails a few frames; an accurate ego velocity that fails every frame means
+  // the filter's attitude / velocity covariance is overconfident, e.g. after a LiDAR map that
+  // pinned a wrong tilt): the rotation and velocity blocks of P are scaled by NIS / gate
+  // (a fading-memory inflation, at most doppler_readmit_max_inflation on the variances) and the
+  // measurement is used, but only if the ego velocity itself is tight (its largest standard
+  // deviation at most doppler_readmit_max_sigma: a frame with few static returns, e.g. past the
+  // last structure in view, is not trusted over the filter). 0: never re-admit.
+  int doppler_readmit_after = 5;
+  double doppler_readmit_max_sigma = 0.1;       // m/s
+  // ... and only from at least this many static detections (3 fit a 3-dof velocity exactly,
+  // with a meaningless zero-residual covariance: past the last structure in view).
+  int doppler_readmit_min_points = 20;
+  double doppler_readmit_max_inflation = 100.0;  // variance factor per re-admission
   // An IMU interval longer than this many nominal sample periods is a gap (counted).
   double imu_gap_periods = 5.0;
   // Scans and frames whose stamp is older than the filter's time by more than this are stale.
@@ -161,6 +175,7 @@ struct OdometryCounters {
   std::uint64_t switches = 0;
   std::uint64_t lidar_errors = 0, radar_errors = 0;  // a stage threw: the frame was skipped
   std::uint64_t doppler_rejected = 0;   // ego velocities failing the chi-square gate
+  std::uint64_t doppler_readmitted = 0; // of those, re-admitted with an inflated P (doppler_readmit_after)
   std::uint64_t filter_resets = 0;      // the filter went non-finite and was restored
 };
 

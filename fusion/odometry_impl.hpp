@@ -63,7 +63,11 @@ struct Odometry::Impl {
   // odometry_radar.cpp
   std::optional<FrameEstimate> add_radar(const sensors::RadarScan& scan, RadarFrameReport& report);
   void process_radar(const sensors::RadarScan& scan, RadarFrameReport& report);
-  bool gate_doppler(const RadarVelocityMeasurement& z) const;
+  // Normalised innovation squared r^T (H P H^T + C)^-1 r of the ego velocity (infinity if S is
+  // not positive definite).
+  double doppler_nis(const RadarVelocityMeasurement& z) const;
+  // The gate with re-admission (OdometryConfig::doppler_readmit_after): true if z is to be used.
+  bool gate_doppler(const RadarVelocityMeasurement& z, std::size_t n_static);
 
   OdometryConfig config;
   Extrinsics extrinsics;
@@ -105,6 +109,7 @@ struct Odometry::Impl {
 
   double last_lidar_t;
   double last_radar_t;
+  int doppler_rejected_in_row = 0;  // consecutive ego velocities failing the gate
 
   // Buffers reused from frame to frame.
   sensors::LidarScan gated;          // finite, in-range points with their input index

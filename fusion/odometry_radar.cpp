@@ -2,11 +2,14 @@
 // (paper III-B, equation 1), the dynamic points kept for the next LiDAR scan, the iterated update
 // with the static points against the radar submap and the Doppler ego velocity as a velocity
 // measurement (issue 6, item 5), and the radar submap insertion at the filter's pose (item 7).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <exception>
+#include <limits>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "fusion/odometry_impl.hpp"
 
@@ -48,15 +51,52 @@ std::optional<FrameEstimate> Odometry::Impl::add_radar(const sensors::RadarScan&
   return estimate(t);
 }
 
-bool Odometry::Impl::gate_doppler(const RadarVelocityMeasurement& z) const {
-  // Innovation r with S = H P H^T + C: r^T S^-1 r against the chi-square gate.
+double Odometry::Impl::doppler_nis(const RadarVelocityMeasurement& z) const {
+  // Innovation r with S = H P H^T + C (C: the ego velocity's covariance with its floor, as the
+  // update uses it; fusion/doppler_velocity_model.hpp).
   Eigen::Matrix<double, 3, kStateDim> H;
   const Eigen::Vector3d r = doppler_velocity_residual(filter->state(), z, extrinsics.T_body_radar, &H);
   const Eigen::Matrix3d S = H * filter->covariance() * H.transpose() + z.covariance +
                             config.doppler.min_variance * Eigen::Matrix3d::Identity();
   const Eigen::LLT<Eigen::Matrix3d> llt(S);
-  if (llt.info() != Eigen::Success) return false;
-  return r.dot(llt.solve(r)) <= config.doppler_chi2_gate;
+  if (llt.info() != Eigen::Success || !r.allFinite()) return std::numeric_limits<double>::infinity();
+  return r.dot(llt.solve(r));
+}
+
+bool Odometry::Impl::gate_doppler(const RadarVelocityMeasurement& z, std::size_t n_static) {
+  const double gate = config.doppler_chi2_gate;
+  const double nis = doppler_nis(z);
+  if (nis <= gate) {
+    doppler_rejected_in_row = 0;
+    return true;
+  }
+  ++doppler_rejected_in_row;
+  const int readmit = config.doppler_readmit_after;
+  if (readmit <= 0 || doppler_rejected_in_row < readmit || !std::isfinite(nis) ||
+      n_static < static_cast<std::size_t>(std::max(config.doppler_readmit_min_points, 0))) {
+    return false;
+  }
+  const double max_variance = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(z.covariance,
+                                                                             Eigen::EigenvaluesOnly)
+                                  .eigenvalues()
+                                  .maxCoeff();
+  const double max_sigma = config.doppler_readmit_max_sigma;
+  if (!(max_variance <= max_sigma * max_sigma)) return false;
+  // The filter is wrong: scale the rows and columns of the attitude and velocity blocks by
+  // sqrt(NIS / gate) (P stays positive definite: P' = D P D), so that the innovation it
+  // predicts covers the one observed, and use the measurement.
+  StateMatrix P = filter->covariance();
+  const double s = std::sqrt(std::min(nis / gate, config.doppler_readmit_max_inflation));
+  for (int k = 0; k < 3; ++k) {
+    for (int idx : {StateIndex::kRot + k, StateIndex::kVel + k}) {
+      P.row(idx) *= s;
+      P.col(idx) *= s;
+    }
+  }
+  filter->reset(filter->state(), 0.5 * (P + P.transpose()));
+  doppler_rejected_in_row = 0;
+  ++counters.doppler_readmitted;
+  return true;
 }
 
 void Odometry::Impl::process_radar(const sensors::RadarScan& scan, RadarFrameReport& report) {
@@ -120,7 +160,7 @@ void Odometry::Impl::process_radar(const sensors::RadarScan& scan, RadarFrameRep
       z.v_radar = frame.ego.v_radar;
       z.covariance = 0.5 * (frame.ego.cov_radar + frame.ego.cov_radar.transpose());
       z.gyro = last_imu.gyro;
-      if (gate_doppler(z)) {
+      if (gate_doppler(z, seg.static_indices.size())) {
         doppler.set_measurement(z);
         models[1] = &doppler;
         report.doppler_used = true;
