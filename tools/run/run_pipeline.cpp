@@ -314,7 +314,10 @@ RunOutcome run_scenario(const RunOptions& opt) {
                                  {"lidar_rejected", c.lidar_rejected},
                                  {"radar_rejected", c.radar_rejected},
                                  {"lidar_empty", c.lidar_empty}, {"radar_empty", c.radar_empty},
-                                 {"nan_points", c.nan_points}};
+                                 {"nan_points", c.nan_points},
+                                 {"doppler_rejected", c.doppler_rejected},
+                                 {"doppler_readmitted", c.doppler_readmitted},
+                                 {"filter_resets", c.filter_resets}};
   outcome.metrics["ape_alignment"] = ape_alignment;
   // "gps" holds the fix figures (outputs.md); the policy is repeated under its own key.
   outcome.metrics["gps_policy"] = gps_policy_name(opt.gps);
