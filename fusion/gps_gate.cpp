@@ -110,10 +110,10 @@ GateDecision GpsGate::decide_adaptive(const GateInput& input) {
     return d;
   }
   d.cls = classify(input.lambda, config_.t_min, config_.t_max);
-  // On probation the reference is old and its test loose: a step between consecutive fixes (a
-  // multipath burst starting or ending) restarts the ramp, and that fix stays out.
-  const bool step = std::isfinite(input.lambda_chain) && input.lambda_chain > config_.t_max;
-  if (probation_ && step) start_probation(input.t);
+  // On probation the reference is old and its test loose: a fix that steps away from the last
+  // fix the graph took (a multipath burst starting) stays out, and its zero enters equation (8),
+  // so the ramp falls back while the burst lasts.
+  const bool step = std::isfinite(input.lambda_step) && input.lambda_step > config_.t_max;
   const double w =
       (probation_ && step) ? 0.0 : instantaneous_weight(input.lambda, config_.t_min, config_.t_max);
   rho_ = config_.alpha * w + (1.0 - config_.alpha) * rho_;  // equation (8)

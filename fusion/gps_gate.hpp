@@ -18,6 +18,8 @@
 //
 // This class holds only the decision logic (policies, rho, probation after an outage, recovery);
 // the caller computes the statistics from the odometry and the fixes.
+#include <limits>
+
 #include <Eigen/Core>
 
 #include "fusion/backend_config.hpp"
@@ -49,6 +51,9 @@ struct GateInput {
   double lambda = 0.0;
   // lambda against the previous considered fix (short baseline), used by recovery; NaN if none.
   double lambda_chain = 0.0;
+  // lambda against the last fix that entered the graph (short baseline), used on probation to
+  // tell a step (a multipath burst starting) from the fixes around it; NaN if none.
+  double lambda_step = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct GateDecision {

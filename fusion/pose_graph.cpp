@@ -1,15 +1,19 @@
 #include "fusion/pose_graph.hpp"
 
+#include <cmath>
 #include <deque>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <ceres/ceres.h>
 
 #include <Eigen/Cholesky>
 
+#include "fusion/alignment_statistics.hpp"
+#include "fusion/factors/alignment_prior_factor.hpp"
 #include "fusion/factors/between_factor.hpp"
-#include "fusion/factors/gps_position_factor.hpp"
+#include "fusion/factors/gps_enu_factor.hpp"
 
 namespace afrlio::fusion {
 
@@ -52,6 +56,14 @@ struct PoseBlock {
   }
 };
 
+// A fix attached to a keyframe, kept until the keyframe leaves the problem.
+struct GpsRecord {
+  Eigen::Vector3d p_k_point;
+  Eigen::Vector3d p_enu;
+  double w_h = 0.0;  // rho / sigma_h^2
+  double w_v = 0.0;  // rho / sigma_v^2
+};
+
 }  // namespace
 
 struct PoseGraph::Impl {
@@ -61,6 +73,12 @@ struct PoseGraph::Impl {
   std::unique_ptr<ceres::Problem> problem;
   // A deque keeps element addresses stable: Ceres holds pointers into the blocks.
   std::deque<PoseBlock> blocks;
+  std::deque<std::vector<GpsRecord>> gps;  // per keyframe, while it is in the problem
+  // The alignment [psi, t_x, t_y, t_z] and the fixes of keyframes that left the problem.
+  bool has_alignment = false;
+  double alignment[4] = {0.0, 0.0, 0.0, 0.0};
+  AlignmentStatistics folded;
+  ceres::ResidualBlockId folded_block = nullptr;
   int first_free = 0;        // keyframes [first_free, size) are free
   int first_in_problem = 0;  // keyframes [first_in_problem, size) are in the problem
   explicit Impl(const GraphConfig& c) : config(c) {
@@ -76,6 +94,17 @@ struct PoseGraph::Impl {
     problem->AddParameterBlock(b.t, 3);
   }
 
+  // A fix of a keyframe outside the problem: its (now fixed) pose maps the antenna to world.
+  void fold(const PoseBlock& b, const GpsRecord& g) {
+    folded.add(b.get() * g.p_k_point, g.p_enu, g.w_h, g.w_v);
+  }
+  void refresh_folded_block() {
+    if (folded.empty()) return;
+    if (folded_block) problem->RemoveResidualBlock(folded_block);
+    folded_block = problem->AddResidualBlock(factors::AlignmentPriorFactor::Create(folded),
+                                             nullptr, alignment);
+  }
+
   // Slide the window: keep `window` free keyframes, one constant keyframe before them.
   void slide() {
     const int n = static_cast<int>(blocks.size());
@@ -85,12 +114,20 @@ struct PoseGraph::Impl {
       problem->SetParameterBlockConstant(b.t);
       ++first_free;
     }
+    bool folded_any = false;
     while (first_in_problem < first_free - 1) {
-      PoseBlock& b = blocks[static_cast<std::size_t>(first_in_problem)];
+      const auto i = static_cast<std::size_t>(first_in_problem);
+      PoseBlock& b = blocks[i];
+      // Its GPS factors now constrain only the alignment: into the exact folded factor.
+      for (const GpsRecord& g : gps[i]) fold(b, g);
+      folded_any = folded_any || !gps[i].empty();
+      gps[i].clear();
+      gps[i].shrink_to_fit();
       problem->RemoveParameterBlock(b.q);  // also removes the residual blocks that use it
       problem->RemoveParameterBlock(b.t);
       ++first_in_problem;
     }
+    if (folded_any) refresh_folded_block();
   }
 };
 
@@ -113,6 +150,7 @@ int PoseGraph::add_first_keyframe(const Eigen::Isometry3d& T_world_body) {
     throw std::invalid_argument("PoseGraph::add_first_keyframe: the pose is not finite.");
   }
   PoseBlock& b = impl_->blocks.emplace_back();
+  impl_->gps.emplace_back();
   b.set(T_world_body);
   impl_->add_blocks(b);
   // The gauge: the first pose is the origin of the graph's world frame.
@@ -133,6 +171,7 @@ int PoseGraph::add_keyframe(const Eigen::Isometry3d& T_world_body_initial,
   const Matrix6d U = sqrt_information(Sigma_prev_cur, "PoseGraph between-factor covariance");
   PoseBlock& prev = impl_->blocks.back();
   PoseBlock& cur = impl_->blocks.emplace_back();
+  impl_->gps.emplace_back();
   cur.set(T_world_body_initial);
   impl_->add_blocks(cur);
   impl_->problem->AddResidualBlock(
@@ -143,22 +182,81 @@ int PoseGraph::add_keyframe(const Eigen::Isometry3d& T_world_body_initial,
   return static_cast<int>(impl_->blocks.size()) - 1;
 }
 
-bool PoseGraph::add_position_factor(int k, const Eigen::Vector3d& p_k_point,
-                                    const Eigen::Vector3d& p_world_meas,
-                                    const Eigen::Matrix3d& Sigma_world, double weight) {
+void PoseGraph::set_alignment(const Eigen::Isometry3d& T_enu_world_initial) {
+  if (impl_->has_alignment) {
+    throw std::invalid_argument("PoseGraph::set_alignment: the alignment is already set.");
+  }
+  if (!T_enu_world_initial.matrix().allFinite()) {
+    throw std::invalid_argument("PoseGraph::set_alignment: the pose is not finite.");
+  }
+  const Eigen::Matrix3d& R = T_enu_world_initial.linear();
+  impl_->alignment[0] = std::atan2(R(1, 0), R(0, 0));
+  for (int i = 0; i < 3; ++i) impl_->alignment[i + 1] = T_enu_world_initial.translation()(i);
+  impl_->problem->AddParameterBlock(impl_->alignment, 4);
+  impl_->has_alignment = true;
+}
+
+bool PoseGraph::has_alignment() const {
+  return impl_->has_alignment;
+}
+
+Eigen::Isometry3d PoseGraph::T_enu_world() const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (!impl_->has_alignment) return T;
+  T.linear() = Eigen::AngleAxisd(impl_->alignment[0], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(impl_->alignment[1], impl_->alignment[2], impl_->alignment[3]);
+  return T;
+}
+
+void PoseGraph::add_gps_factor(int k, const Eigen::Vector3d& p_k_point,
+                               const Eigen::Vector3d& p_enu, double sigma_h, double sigma_v,
+                               double weight) {
+  const std::string at = "PoseGraph::add_gps_factor (keyframe " + std::to_string(k) + "): ";
+  if (!impl_->has_alignment) throw std::invalid_argument(at + "call set_alignment first.");
+  if (k < 0 || k >= size()) {
+    throw std::invalid_argument(at + "no such keyframe (size " + std::to_string(size()) + ").");
+  }
   if (!(weight > 0.0 && weight <= 1.0)) {
-    throw std::invalid_argument("PoseGraph::add_position_factor: weight must be in (0, 1], got " +
-                                std::to_string(weight) + ".");
+    throw std::invalid_argument(at + "weight must be in (0, 1], got " + std::to_string(weight) +
+                                ".");
   }
-  if (!p_k_point.allFinite() || !p_world_meas.allFinite()) {
-    throw std::invalid_argument("PoseGraph::add_position_factor: a position is not finite.");
+  if (!(sigma_h > 0.0) || !(sigma_v > 0.0) || !std::isfinite(sigma_h + sigma_v)) {
+    throw std::invalid_argument(at + "sigmas must be finite and > 0, got " +
+                                std::to_string(sigma_h) + " and " + std::to_string(sigma_v) + ".");
   }
-  if (!is_free(k)) return false;
-  const Eigen::Matrix3d U = sqrt_information(Sigma_world, "PoseGraph GPS covariance");
-  PoseBlock& b = impl_->blocks[static_cast<std::size_t>(k)];
+  if (!p_k_point.allFinite() || !p_enu.allFinite()) {
+    throw std::invalid_argument(at + "a position is not finite.");
+  }
+  const GpsRecord g{p_k_point, p_enu, weight / (sigma_h * sigma_h), weight / (sigma_v * sigma_v)};
+  const auto i = static_cast<std::size_t>(k);
+  PoseBlock& b = impl_->blocks[i];
+  if (k < impl_->first_in_problem) {
+    impl_->fold(b, g);
+    impl_->refresh_folded_block();
+    return;
+  }
   impl_->problem->AddResidualBlock(
-      factors::GpsPositionFactor::Create(p_k_point, p_world_meas, U, weight), nullptr, b.q, b.t);
-  return true;
+      factors::GpsEnuFactor::Create(p_k_point, p_enu, sigma_h, sigma_v, weight), nullptr, b.q, b.t,
+      impl_->alignment);
+  impl_->gps[i].push_back(g);
+}
+
+std::optional<Eigen::Matrix3d> PoseGraph::translation_covariance(int k) const {
+  if (!is_free(k)) return std::nullopt;
+  ceres::Covariance::Options options;
+  options.num_threads = 1;
+  ceres::Covariance covariance(options);
+  double* t = impl_->blocks[static_cast<std::size_t>(k)].t;
+  const std::vector<std::pair<const double*, const double*>> pairs = {{t, t}};
+  if (!covariance.Compute(pairs, impl_->problem.get())) return std::nullopt;
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> C;
+  if (!covariance.GetCovarianceBlock(t, t, C.data())) return std::nullopt;
+  if (!C.allFinite()) return std::nullopt;
+  return Eigen::Matrix3d(C);
+}
+
+int PoseGraph::folded_gps_fixes() const {
+  return impl_->folded.count();
 }
 
 GraphSolveSummary PoseGraph::optimize() {

@@ -4,17 +4,23 @@
 //
 // Variables: one SE(3) pose T_world_body per keyframe, a quaternion on
 // ceres::EigenQuaternionManifold and a translation in R^3 (two parameter blocks).
+// Once the GPS is aligned, one more variable: the odometry-to-ENU alignment T_enu_world (yaw and
+// translation, 4 DoF: gravity fixes roll and pitch), started from the closed-form fit of the first
+// fixes (gps_alignment.hpp) and refined by every fix after them, so a heading error of that first
+// fit is corrected by the fixes instead of bending the trajectory.
 // Factors: odometry between-factors (fusion/factors/between_factor.hpp) weighted by the square
-// root of the inverse odometry covariance, and weighted GPS position factors
-// (fusion/factors/gps_position_factor.hpp), equation (9):
+// root of the inverse odometry covariance, and weighted GPS position factors in ENU through the
+// alignment (fusion/factors/gps_enu_factor.hpp), equation (9):
 //   argmin_x  sum |r(z_RLIO, x)|^2_Sigma^-1 + sum rho_k |r(z_GPS, x)|^2_Sigma^-1.
 //
 // Bounded cost per update: the newest `window` keyframes are free, the keyframe just before them
 // is held constant (the past enters through it: conditioning on the old estimate, an
 // approximation of marginalisation that forgets the old keyframes' uncertainty), older keyframes
-// and their factors leave the Ceres problem. The first keyframe fixes the gauge. Each optimize()
+// and their between-factors leave the Ceres problem; their GPS factors stay, exactly, as one factor
+// on the alignment (fusion/alignment_statistics.hpp). The first keyframe fixes the gauge. Each optimize()
 // runs at most `max_iterations` Levenberg-Marquardt iterations from the previous solution.
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -54,12 +60,25 @@ class PoseGraph {
                    const Eigen::Isometry3d& T_prev_cur, const Matrix6d& Sigma_prev_cur);
   int add_first_keyframe(const Eigen::Isometry3d& T_world_body);
 
-  // A position measurement of a point fixed in keyframe k's body frame: p_world_meas ~
-  // T_world_k p_k_point, covariance Sigma_world, weight rho in (0, 1]. Returns false (and adds
-  // nothing) when keyframe k is no longer free.
-  bool add_position_factor(int k, const Eigen::Vector3d& p_k_point,
-                           const Eigen::Vector3d& p_world_meas, const Eigen::Matrix3d& Sigma_world,
-                           double weight);
+  // Adds the alignment variable, started at T_enu_world_initial (its yaw and translation; roll
+  // and pitch are ignored). Throws std::invalid_argument when called twice or with a non-finite pose.
+  void set_alignment(const Eigen::Isometry3d& T_enu_world_initial);
+  bool has_alignment() const;
+  // The current estimate of ENU from world (identity before set_alignment).
+  Eigen::Isometry3d T_enu_world() const;
+
+  // A GNSS fix of a point fixed in keyframe k's body frame: p_enu ~ T_enu_world T_world_k
+  // p_k_point with the reported sigma_h (east, north) and sigma_v (up), weight rho in (0, 1].
+  // A keyframe older than the window constrains only the alignment. Throws std::invalid_argument
+  // before set_alignment, for a keyframe that does not exist, a weight outside (0, 1], a sigma
+  // not > 0 or a non-finite position.
+  void add_gps_factor(int k, const Eigen::Vector3d& p_k_point, const Eigen::Vector3d& p_enu,
+                      double sigma_h, double sigma_v, double weight);
+  // The marginal covariance of keyframe k's translation in the current solution (ceres::Covariance),
+  // or nothing when k is not free or the problem is rank deficient.
+  std::optional<Eigen::Matrix3d> translation_covariance(int k) const;
+  // Fixes kept only as the alignment's factor (their keyframes left the problem).
+  int folded_gps_fixes() const;
 
   GraphSolveSummary optimize();
 

@@ -91,6 +91,7 @@ bool Backend::add_odometry(const OdometrySample& sample) {
   process_pending();
   if (dirty_) {
     last_solve_ = graph_.optimize();
+    if (graph_.has_alignment()) T_world_enu_ = graph_.T_enu_world().inverse();
     const KeyframeInfo& newest = keyframes_.back();
     T_world_odom_ = graph_.pose(newest.graph_index) * newest.T_odom_body.inverse();
     dirty_ = false;
@@ -138,67 +139,92 @@ void Backend::process_fix(const sensors::GnssFix& fix) {
   cur.index = odo.index;
   cur.R_world_odom = T_world_odom_.linear();
 
+  cur.p_enu = fix.p_enu;
+  cur.v_enu = fix.v_enu;
+  cur.sigma_h = fix.sigma_h;
+  cur.sigma_v = fix.sigma_v;
+  cur.sigma_vel = fix.sigma_vel;
+  {
+    // The newest keyframe at or before the fix carries its antenna (its factor and reference).
+    auto it = std::upper_bound(keyframes_.begin(), keyframes_.end(), fix.t,
+                               [](double t, const KeyframeInfo& k) { return t < k.t; });
+    if (it == keyframes_.begin()) ++it;
+    cur.keyframe = (it - 1)->graph_index;
+    cur.p_keyframe_antenna = (it - 1)->T_odom_body.inverse() * cur.p_odom_antenna;
+  }
+
   if (!aligner_.alignment()) {
     report.used_for_alignment = true;
+    reports_.push_back(report);
+    alignment_fixes_.emplace_back(cur, reports_.size() - 1);
     const Eigen::Vector3d p_world_antenna = T_world_odom_ * cur.p_odom_antenna;
     if (auto a = aligner_.add(p_world_antenna, fix.p_enu, fix.sigma_h)) {
-      T_world_enu_ = a->T_enu_world.inverse();
-      // The alignment fixes pin the heading first; the last one is the first reference.
-      for (const Eigen::Vector3d& p : aligner_.world_positions()) push_heading(p);
+      start_alignment(*a);
+      // The fix that completed the alignment is the first reference.
+      cur.heading_var = heading_var();
+      reference_ = cur;
+      previous_ = cur;
     }
-    if (!aligner_.alignment()) {
-      reports_.push_back(report);
-      return;
-    }
-  }
-  const Eigen::Matrix3d R_we = T_world_enu_.linear();
-  cur.p_world = T_world_enu_ * fix.p_enu;
-  cur.Sigma_p = R_we *
-                Eigen::Vector3d(fix.sigma_h * fix.sigma_h, fix.sigma_h * fix.sigma_h,
-                                fix.sigma_v * fix.sigma_v)
-                    .asDiagonal() *
-                R_we.transpose();
-  cur.v_world = R_we * fix.v_enu;
-  cur.Sigma_v = Eigen::Matrix3d::Identity() * (fix.sigma_vel * fix.sigma_vel);
-  cur.heading_var = heading_var();
-
-  if (report.used_for_alignment) {
-    // The fix that completed the alignment: the first reference, not a graph factor.
-    reference_ = cur;
-    previous_ = cur;
-    reports_.push_back(report);
     return;
   }
+  cur.heading_var = heading_var();
 
   GateInput in;
   in.t = fix.t;
-  in.lambda =
-      reference_ && buffer_.contains(reference_->index) ? statistic(*reference_, cur) : kNaN;
+  in.lambda = reference_ && buffer_.contains(reference_->index)
+                  ? statistic(*reference_, cur, true)
+                  : kNaN;
   in.lambda_chain =
-      previous_ && buffer_.contains(previous_->index) ? statistic(*previous_, cur) : kNaN;
+      previous_ && buffer_.contains(previous_->index) ? statistic(*previous_, cur, false) : kNaN;
+  // The step test's baseline: the last fix the graph took if it is recent, else the previous one
+  // (after an outage nothing recent is in the graph).
+  const bool recent = last_in_graph_ && buffer_.contains(last_in_graph_->index) &&
+                      cur.t - last_in_graph_->t <= config_.gate.outage_gap_s;
+  in.lambda_step = recent ? statistic(*last_in_graph_, cur, false) : in.lambda_chain;
   const GateDecision d = gate_.decide(in);
   report.lambda = in.lambda;
   report.cls = d.cls;
   report.weight = d.weight;
   report.rho = d.rho;
   report.probation = d.probation;
-  if (d.weight >= kMinFactorWeight) report.in_graph = attach_factor(cur, d.weight);
+  if (d.weight >= kMinFactorWeight) {
+    attach_factor(cur, d.weight);
+    report.in_graph = true;
+    last_in_graph_ = cur;
+  }
   if (d.becomes_reference) {
-    push_heading(cur.p_world);
+    push_heading(cur.p_enu);
     cur.heading_var = heading_var();
+    // A reference from the gate's recovery (on probation) has not pulled the graph: the fixes after
+    // it are tested against the fix itself until a trusted one takes over.
+    cur.raw_reference = d.probation;
     reference_ = cur;
   }
   previous_ = cur;
   reports_.push_back(report);
 }
 
-double Backend::statistic(const FixState& ref, const FixState& cur) const {
-  const Eigen::Matrix3d& R_wo = ref.R_world_odom;
+double Backend::statistic(const FixState& ref, const FixState& cur, bool fused_reference) const {
+  Eigen::Matrix3d R_wo = ref.R_world_odom;
+  const Eigen::Matrix3d R_we = T_world_enu_.linear();
+  Vector6d e;
+  if (fused_reference && !ref.raw_reference && ref.keyframe >= 0) {
+    // Equation (5) from the graph's estimate of the reference antenna (the fixes around it
+    // averaged, the reference fix's own error mostly gone), carried by the odometry increment
+    // with the correction the graph now gives the reference keyframe.
+    const Eigen::Isometry3d T_world_kf = graph_.pose(ref.keyframe);
+    R_wo = T_world_kf.linear() *
+           keyframes_[static_cast<std::size_t>(ref.keyframe)].T_odom_body.linear().transpose();
+    const Eigen::Vector3d p_pred =
+        T_world_kf * ref.p_keyframe_antenna + R_wo * (cur.p_odom_antenna - ref.p_odom_antenna);
+    e.head<3>() = p_pred - T_world_enu_ * cur.p_enu;
+  } else {
+    // Between two raw fixes (the chain test): dp_RLIO - dp_GPS.
+    e.head<3>() = R_wo * (cur.p_odom_antenna - ref.p_odom_antenna) - R_we * (cur.p_enu - ref.p_enu);
+  }
   const Eigen::Vector3d dp_rlio = R_wo * (cur.p_odom_antenna - ref.p_odom_antenna);
   const Eigen::Vector3d v_rlio = R_wo * cur.v_odom;
-  Vector6d e;
-  e.head<3>() = dp_rlio - (cur.p_world - ref.p_world);  // equation (5)
-  e.tail<3>() = v_rlio - cur.v_world;
+  e.tail<3>() = v_rlio - R_we * cur.v_enu;
 
   // Odometry drift from the reference to this fix, x = [dtheta_w; dp_w] in the odom frame, mapped
   // to e: antenna position error dp_w - [R l]_x dtheta_w, velocity error -[v]_x dtheta_w.
@@ -214,8 +240,29 @@ double Backend::statistic(const FixState& ref, const FixState& cur) const {
     Rw.bottomRightCorner<3, 3>() = R_wo;
     A = Rw * M * P * M.transpose() * Rw.transpose();
   }
-  A.topLeftCorner<3, 3>() += ref.Sigma_p + cur.Sigma_p;
-  A.bottomRightCorner<3, 3>() += cur.Sigma_v + R_wo * cur.Sigma_v_odom * R_wo.transpose();
+  // Reported position covariances, diagonal in ENU with equal east and north: rotating them about
+  // the vertical into the world frame changes nothing.
+  auto Sigma_p = [](const FixState& f) {
+    return Eigen::Vector3d(f.sigma_h * f.sigma_h, f.sigma_h * f.sigma_h, f.sigma_v * f.sigma_v)
+        .asDiagonal()
+        .toDenseMatrix();
+  };
+  // The reference's own term: the raw fix's covariance, or for the graph's estimate its marginal
+  // covariance (ceres::Covariance, once per reference), never more than the fix's.
+  Eigen::Matrix3d Sigma_ref = Sigma_p(ref);
+  if (fused_reference && !ref.raw_reference && ref.keyframe >= 0) {
+    if (!ref.Sigma_fused) {
+      const auto C = graph_.translation_covariance(ref.keyframe);
+      ref.Sigma_fused = C ? Eigen::Matrix3d(0.5 * (*C + C->transpose())) : Sigma_ref;
+    }
+    // Keep the smaller of the two per axis: the fix bounds what the graph can know of it.
+    for (int i = 0; i < 3; ++i) {
+      if ((*ref.Sigma_fused)(i, i) < Sigma_ref(i, i)) Sigma_ref = *ref.Sigma_fused;
+    }
+  }
+  A.topLeftCorner<3, 3>() += Sigma_ref + Sigma_p(cur);
+  A.bottomRightCorner<3, 3>() += Eigen::Matrix3d::Identity() * (cur.sigma_vel * cur.sigma_vel) +
+                                 R_wo * cur.Sigma_v_odom * R_wo.transpose();
   // Heading of the world frame: a yaw error psi rotates dp and v alike: e += psi [z x dp; z x v].
   Vector6d J;
   J.head<3>() = Eigen::Vector3d::UnitZ().cross(dp_rlio);
@@ -242,17 +289,38 @@ double Backend::heading_var() const {
   return std::max(floor, heading_variance(p, sigma_h_last_));
 }
 
-bool Backend::attach_factor(const FixState& fix, double weight) {
-  // The newest keyframe at or before the fix; the odometry carries the antenna to the fix time.
-  const auto it = std::upper_bound(keyframes_.begin(), keyframes_.end(), fix.t,
-                                   [](double t, const KeyframeInfo& k) { return t < k.t; });
-  if (it == keyframes_.begin()) return false;
-  const KeyframeInfo& kf = *(it - 1);
-  const Eigen::Vector3d p_k_point = kf.T_odom_body.inverse() * fix.p_odom_antenna;
-  const bool added =
-      graph_.add_position_factor(kf.graph_index, p_k_point, fix.p_world, fix.Sigma_p, weight);
-  dirty_ = dirty_ || added;
-  return added;
+void Backend::start_alignment(const GpsAlignment& a) {
+  graph_.set_alignment(a.T_enu_world);
+  T_world_enu_ = a.T_enu_world.inverse();
+  // The estimator keeps its newest pairs (it drops the oldest half on a bad fit): ours likewise.
+  while (alignment_fixes_.size() > aligner_.world_positions().size()) alignment_fixes_.pop_front();
+  // The alignment fixes pin the heading first.
+  for (const auto& [f, index] : alignment_fixes_) push_heading(f.p_enu);
+  // 3-DoF chi-square quantile 99.9% (../shared/notes/anchors.md lists the 6-DoF ones).
+  constexpr double kChi2_3_999 = 16.27;
+  for (const auto& [f, index] : alignment_fixes_) {
+    const Eigen::Vector3d r = a.T_enu_world * (T_world_odom_ * f.p_odom_antenna) - f.p_enu;
+    const double lambda = r.head<2>().squaredNorm() / (f.sigma_h * f.sigma_h) +
+                          r.z() * r.z() / (f.sigma_v * f.sigma_v);
+    GpsFixReport& report = reports_[index];
+    report.lambda = lambda;
+    const bool consistent = lambda <= kChi2_3_999;
+    report.cls = consistent ? GpsClass::kNormal : GpsClass::kAbnormal;
+    report.weight = consistent ? 1.0 : 0.0;
+    report.rho = report.weight;
+    if (consistent) {
+      attach_factor(f, 1.0);
+      report.in_graph = true;
+      last_in_graph_ = f;
+    }
+  }
+  alignment_fixes_.clear();
+}
+
+void Backend::attach_factor(const FixState& fix, double weight) {
+  graph_.add_gps_factor(fix.keyframe, fix.p_keyframe_antenna, fix.p_enu, fix.sigma_h, fix.sigma_v,
+                        weight);
+  dirty_ = true;
 }
 
 void Backend::prune() {
@@ -260,6 +328,7 @@ void Backend::prune() {
   std::uint64_t keep = buffer_.last_index();
   if (reference_) keep = std::min(keep, reference_->index);
   if (previous_) keep = std::min(keep, previous_->index);
+  if (last_in_graph_) keep = std::min(keep, last_in_graph_->index);
   // Late fixes: keep about 2 s of odometry behind the newest sample.
   while (keep > buffer_.first_index() && buffer_.t_last() - buffer_.at(keep).t < 2.0) --keep;
   buffer_.drop_before(keep);

@@ -10,16 +10,28 @@
 // state never jumps.
 //
 // Per fix (equations 5-9):
-//   e = [ R_wo(t_r) (p_ant,odom(t_k) - p_ant,odom(t_r)) - (p_gps(t_k) - p_gps(t_r)) ;
-//         R_wo(t_r) v_odom(t_k) - v_gps(t_k) ]
-// with r the reference fix (the last trusted one: see gps_gate.hpp), R_wo(t_r) the rotation of
-// the graph's correction when r came, and both terms in the world frame. A = the odometry drift
-// covariance from r to k (buffered increments, grown over any gap) mapped through the lever arm and
-// the velocity's rotation, + both fixes' reported position covariances + the GPS and radar velocity
+//   e = [ p_ref + R_wo (p_ant,odom(t_k) - p_ant,odom(t_r)) - p_gps,world(t_k) ;
+//         R_wo v_odom(t_k) - v_gps(t_k) ]
+// with r the reference fix (the last trusted one: see gps_gate.hpp), p_ref the graph's current
+// estimate of the antenna at t_r and R_wo the graph's current correction of r's keyframe: the
+// paper's dp_RLIO - dp_GPS with the reference end of dp_GPS taken from the graph (the fixes around
+// r averaged) instead of one raw fix, whose error (a mild multipath fix passing as normal) would
+// bias every test after it, across a whole tunnel. A = the odometry drift covariance from r to k
+// (buffered increments, grown over any gap) mapped through the lever arm and the velocity's
+// rotation + the graph's marginal covariance of p_ref (ceres::Covariance, once per reference;
+// capped by the fix's) + the fix's reported position covariance + the GPS and radar velocity
 // covariances + the heading uncertainty of the world frame (from the reference fixes' geometry)
-// acting on dp and v together.
+// acting on dp and v together: on consistent data lambda ~ chi2(6) (the unit test). ENU enters
+// the world frame through the graph's current estimate of the alignment (refined by every fix:
+// pose_graph.hpp). The chain and step tests between two raw fixes use dp_GPS of the two fixes.
+//
+// The fixes that gave the first alignment are tested against it once it exists: lambda = the
+// 3-DoF chi-square of the fix's residual under the fit (reported sigmas); below the 99.9% quantile
+// (16.27) the fix enters the graph at full weight (class normal), above it is left out (abnormal).
+#include <cstddef>
 #include <deque>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -82,10 +94,9 @@ class Backend {
   // A GNSS epoch mapped into the world frame, with the odometry at its time.
   struct FixState {
     double t = 0.0;
-    Eigen::Vector3d p_world = Eigen::Vector3d::Zero();  // GPS antenna position
-    Eigen::Matrix3d Sigma_p = Eigen::Matrix3d::Identity();
-    Eigen::Vector3d v_world = Eigen::Vector3d::Zero();  // GPS velocity
-    Eigen::Matrix3d Sigma_v = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d p_enu = Eigen::Vector3d::Zero();  // GPS antenna position
+    Eigen::Vector3d v_enu = Eigen::Vector3d::Zero();  // GPS velocity
+    double sigma_h = 1.0, sigma_v = 1.0, sigma_vel = 1.0;  // as the receiver reported them
     Eigen::Isometry3d T_odom_body = Eigen::Isometry3d::Identity();
     Eigen::Vector3d p_odom_antenna = Eigen::Vector3d::Zero();
     Eigen::Vector3d v_odom = Eigen::Vector3d::Zero();
@@ -96,6 +107,12 @@ class Backend {
     // test have themselves pulled.
     Eigen::Matrix3d R_world_odom = Eigen::Matrix3d::Identity();
     double heading_var = 0.0;  // of the world frame when this fix became a reference
+    // The newest keyframe at or before the fix and the antenna in its body frame.
+    int keyframe = -1;
+    Eigen::Vector3d p_keyframe_antenna = Eigen::Vector3d::Zero();
+    bool raw_reference = false;  // tested against as the raw fix, not the graph's estimate
+    // The graph's covariance of the reference keyframe's position, computed at its first test.
+    mutable std::optional<Eigen::Matrix3d> Sigma_fused;
   };
   struct KeyframeInfo {
     double t = 0.0;
@@ -105,10 +122,15 @@ class Backend {
 
   void process_pending();
   void process_fix(const sensors::GnssFix& fix);
-  double statistic(const FixState& ref, const FixState& cur) const;
+  // Once the first fixes gave the alignment: it enters the graph, and each fix it used is tested
+  // against it and, if consistent, becomes a graph factor.
+  void start_alignment(const GpsAlignment& a);
+  // lambda of equation (6). fused_reference: the reference antenna from the graph's estimate
+  // (the gate's test); otherwise from the raw reference fix (the chain test between fixes).
+  double statistic(const FixState& ref, const FixState& cur, bool fused_reference) const;
   void push_heading(const Eigen::Vector3d& p_world);
   double heading_var() const;
-  bool attach_factor(const FixState& fix, double weight);
+  void attach_factor(const FixState& fix, double weight);
   void prune();
 
   BackendConfig config_;
@@ -125,9 +147,12 @@ class Backend {
   GraphSolveSummary last_solve_;
 
   std::deque<sensors::GnssFix> pending_;
+  // The fixes collected for the alignment (the estimator's pairs, newest last) and their reports.
+  std::deque<std::pair<FixState, std::size_t>> alignment_fixes_;
   double t_last_fix_ = -1e300;
   std::optional<FixState> reference_;
   std::optional<FixState> previous_;
+  std::optional<FixState> last_in_graph_;
   std::deque<Eigen::Vector3d> heading_positions_;
   double heading_path_m_ = 0.0;
   double sigma_h_last_ = 1.0;  // reported sigma_h of the newest fix

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 namespace afrlio::fusion {
@@ -31,6 +32,26 @@ Matrix6d symmetric(const Matrix6d& M) {
 }
 
 }  // namespace
+
+bool set_sample_velocity(OdometrySample& sample, bool radar_valid,
+                         const Eigen::Vector3d& v_radar_odom, const Eigen::Matrix3d& Sigma_radar_odom,
+                         const Eigen::Vector3d& v_filter_odom, double filter_sigma) {
+  constexpr double kChi2_3_999 = 16.27;
+  const Eigen::Matrix3d Sigma_filter = Eigen::Matrix3d::Identity() * (filter_sigma * filter_sigma);
+  if (radar_valid && v_radar_odom.allFinite() && Sigma_radar_odom.allFinite()) {
+    const Eigen::Vector3d d = v_radar_odom - v_filter_odom;
+    const Eigen::Matrix3d S = 0.5 * (Sigma_radar_odom + Sigma_radar_odom.transpose()) + Sigma_filter;
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(S);
+    if (ldlt.info() == Eigen::Success && d.dot(ldlt.solve(d)) <= kChi2_3_999) {
+      sample.v_odom_body = v_radar_odom;
+      sample.Sigma_v_odom = Sigma_radar_odom;
+      return true;
+    }
+  }
+  sample.v_odom_body = v_filter_odom;
+  sample.Sigma_v_odom = Sigma_filter;
+  return false;
+}
 
 Matrix6d increment_covariance_from_absolute(const Matrix6d& Sigma_prev, const Matrix6d& Sigma_cur,
                                             double floor) {

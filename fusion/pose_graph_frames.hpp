@@ -35,6 +35,16 @@ struct OdometrySample {
   Eigen::Matrix3d Sigma_v_odom = Eigen::Matrix3d::Identity() * 0.01;
 };
 
+// The velocity of equation (5), v_radar: the radar's ego velocity in the odometry world frame when
+// it agrees with the filter's velocity (chi-square 3 DoF below its 99.9% quantile, 16.27, on
+// Sigma_radar + filter_sigma^2 I), else the filter's velocity with covariance filter_sigma^2 I.
+// The filter gates the ego velocity itself only in radar mode; a consensus that locked onto the
+// wrong points (tens of m/s off past the last structure in view) must not reach the GPS test.
+// Returns whether the radar velocity was used. Pass radar_valid = false without an ego velocity.
+bool set_sample_velocity(OdometrySample& sample, bool radar_valid,
+                         const Eigen::Vector3d& v_radar_odom, const Eigen::Matrix3d& Sigma_radar_odom,
+                         const Eigen::Vector3d& v_filter_odom, double filter_sigma = 0.1);
+
 // Increment covariance from two absolute pose covariances of the filter (same order, right
 // perturbation): Sigma_cur - Sigma_prev, made symmetric positive definite with a floor on the
 // eigenvalues. An approximation for filters that report only the absolute covariance.

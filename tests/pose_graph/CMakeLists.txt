@@ -7,6 +7,6 @@ afrlio_add_test(NAME test_pose_graph_factors SOURCES test_pose_graph_factors.cpp
 afrlio_add_test(NAME test_gps_gate SOURCES test_gps_gate.cpp LIBS afrlio_fusion)
 afrlio_add_test(NAME test_gps_alignment SOURCES test_gps_alignment.cpp LIBS afrlio_fusion)
 afrlio_add_test(NAME test_pose_graph_backend SOURCES test_pose_graph_backend.cpp LIBS afrlio_fusion)
-afrlio_add_test(NAME test_gps_tunnel SOURCES test_gps_tunnel.cpp LIBS afrlio_fusion
+afrlio_add_test(NAME test_gps_tunnel SOURCES test_gps_tunnel.cpp LIBS afrlio_fusion TIMEOUT 300
                 LABELS scenario slow)
 afrlio_add_benchmark(NAME bench_pose_graph SOURCES bench_pose_graph.cpp LIBS afrlio_fusion)

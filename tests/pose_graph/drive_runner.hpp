@@ -20,6 +20,9 @@ struct RunResult {
   std::vector<fusion::GpsFixReport> reports;  // one per fix of the drive, same order
   std::vector<bool> outlier;
   double ape_rmse = 0.0;  // after a positions-only SE(3) Umeyama alignment
+  // Absolute: the fused positions mapped to ENU with the back end's final alignment, against the
+  // truth in ENU (what a user of the fix-corrected position sees); NaN without an alignment.
+  double enu_rmse = 0.0;
 };
 
 // RMSE of the position error after aligning est to ref with a rigid transform (evo's `-a`).
@@ -64,6 +67,13 @@ inline RunResult run_drive(const Drive& d, const fusion::BackendConfig& config) 
   for (std::size_t j = 0; j < std::min(next_fix, d.fixes.size()); ++j)
     r.outlier.push_back(d.fixes[j].outlier);
   r.ape_rmse = ape_rmse(r.fused, r.truth);
+  r.enu_rmse = std::nan("");
+  if (const auto T_enu_world = backend.T_enu_world()) {
+    double ss = 0.0;
+    for (std::size_t i = 0; i < r.fused.size(); ++i)
+      ss += ((*T_enu_world) * r.fused[i] - d.T_enu_world * r.truth[i]).squaredNorm();
+    r.enu_rmse = std::sqrt(ss / static_cast<double>(r.fused.size()));
+  }
   return r;
 }
 

@@ -154,18 +154,25 @@ TEST(AdaptiveGate, AnOutageRestartsTheRamp) {
   EXPECT_FALSE(d.becomes_reference);
 }
 
-TEST(AdaptiveGate, AStepOnProbationRestartsTheRamp) {
+TEST(AdaptiveGate, AStepOnProbationIsLeftOutAndPullsTheRampDown) {
   GateConfig c;
   GpsGate gate(GpsPolicy::kAdaptive, c);
   double t = 0.0;
   gate.decide(in(t += 0.2, 2.0));
   gate.decide(in(t += 0.2, 2.0));
-  ASSERT_GT(gate.rho(), 0.2);
-  // Normal against the old reference, but a 50-chi2 step from the previous fix.
-  const GateDecision d = gate.decide(in(t += 0.2, 2.0, 50.0));
+  const double rho = gate.rho();
+  ASSERT_GT(rho, 0.2);
+  // Normal against the old reference, but a 50-chi2 step from the last fix the graph took: out,
+  // and its zero enters equation (8).
+  GateInput step = in(t += 0.2, 2.0);
+  step.lambda_step = 50.0;
+  const GateDecision d = gate.decide(step);
   EXPECT_EQ(d.weight, 0.0);
-  EXPECT_EQ(d.rho, 0.0);
+  EXPECT_NEAR(d.rho, (1.0 - c.alpha) * rho, 1e-12);
   EXPECT_TRUE(d.probation);
+  // The same step seen only by the chain test (the previous fix, maybe an outlier) is no step.
+  const GateDecision e = gate.decide(in(t += 0.2, 2.0, 50.0));
+  EXPECT_GT(e.weight, 0.0);
 }
 
 TEST(AdaptiveGate, RecoversFromAWrongReference) {

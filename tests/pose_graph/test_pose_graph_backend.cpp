@@ -41,7 +41,9 @@ struct LambdaStats {
 };
 
 // Open sky, a curving road (heading changes, lever arm 1.5 m to the side), consistent drift:
-// lambda ~ chi2(6): mean 6, 95% quantile 12.59.
+// lambda ~ chi2(6): mean 6, 95% quantile 12.59. The reference antenna is the graph's estimate with
+// its marginal covariance (with the one fix's covariance in its place instead: mean 4.3, 1.1%
+// above 12.59: too loose).
 TEST(Backend, LambdaFollowsChiSquareSixOnConsistentData) {
   DriveConfig dc;
   dc.tunnel = false;
@@ -166,13 +168,16 @@ TEST(Backend, AlignmentCorrectionKeyframesAndLeverArm) {
     EXPECT_LT(step.translation().norm(), 2.3) << k;
   }
 
-  // The same drive with the lever arm left out: worse positions.
+  // The same drive with the lever arm left out: worse positions in ENU (the lateral antenna turns
+  // with the heading on the curving road; the trajectory's shape stays the odometry's).
   fusion::BackendConfig no_lever = config_for(fusion::GpsPolicy::kAdaptive, dc);
   no_lever.p_body_antenna.setZero();
   const RunResult with = run_drive(d, config_for(fusion::GpsPolicy::kAdaptive, dc));
   const RunResult without = run_drive(d, no_lever);
-  std::printf("lever arm: APE %.3f m with, %.3f m without\n", with.ape_rmse, without.ape_rmse);
-  EXPECT_LT(with.ape_rmse, 0.6 * without.ape_rmse);
+  std::printf("lever arm: ENU RMSE %.3f m with, %.3f m without (APE %.3f, %.3f m)\n",
+              with.enu_rmse, without.enu_rmse, with.ape_rmse, without.ape_rmse);
+  EXPECT_LT(with.enu_rmse, 0.6 * without.enu_rmse);
+  EXPECT_LT(with.enu_rmse, 0.3);
 }
 
 TEST(Backend, RejectsBadInput) {

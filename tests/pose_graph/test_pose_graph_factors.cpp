@@ -10,7 +10,9 @@
 #include <Eigen/Geometry>
 
 #include "fusion/factors/between_factor.hpp"
-#include "fusion/factors/gps_position_factor.hpp"
+#include "fusion/alignment_statistics.hpp"
+#include "fusion/factors/alignment_prior_factor.hpp"
+#include "fusion/factors/gps_enu_factor.hpp"
 #include "fusion/pose_graph.hpp"
 #include "sensors/rng.hpp"
 
@@ -148,36 +150,85 @@ TEST(BetweenFactor, ResidualIsTheWeightedRightPerturbation) {
   EXPECT_LT((r - expected).norm(), 1e-6 * (1.0 + expected.norm()));
 }
 
-TEST(GpsPositionFactor, JacobiansMatchNumericalOnTheManifold) {
+TEST(GpsEnuFactor, JacobiansMatchNumericalOnTheManifold) {
   sensors::Rng rng(13);
   std::normal_distribution<double> n(0.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::Isometry3d Tk = random_pose(rng, 20.0);
     const Eigen::Vector3d p_point(n(rng), n(rng), n(rng));
     const Eigen::Vector3d z = Tk * p_point + Eigen::Vector3d(n(rng), n(rng), n(rng));
-    const Eigen::Matrix3d Sigma = Eigen::Vector3d(0.25, 0.25, 1.0).asDiagonal();
-    std::unique_ptr<ceres::CostFunction> f(factors::GpsPositionFactor::Create(
-        p_point, z, sqrt_information(Sigma, "gps"), 0.3 + 0.7 * (trial % 2)));
-    check_jacobians(*f, {quat_block(Tk), trans_block(Tk)});
+    std::unique_ptr<ceres::CostFunction> f(
+        factors::GpsEnuFactor::Create(p_point, z, 0.5, 1.0, 0.3 + 0.7 * (trial % 2)));
+    Block alignment{{0.5 * n(rng), 10.0 * n(rng), 10.0 * n(rng), n(rng)}, false};
+    check_jacobians(*f, {quat_block(Tk), trans_block(Tk), alignment});
   }
 }
 
-TEST(GpsPositionFactor, ResidualIsWeightedWhitenedPositionError) {
+TEST(GpsEnuFactor, ResidualIsWeightedWhitenedPositionErrorInEnu) {
   const Eigen::Isometry3d Tk =
       Eigen::Translation3d(1.0, 2.0, 3.0) * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ());
   const Eigen::Vector3d p_point(0.0, 0.0, 0.8);
-  const Eigen::Vector3d z(1.5, 2.0, 3.8);  // antenna at (1, 2, 3.8): error (-0.5, 0, 0)
-  const Eigen::Matrix3d Sigma = Eigen::Vector3d(0.25, 0.25, 1.0).asDiagonal();
+  // Antenna at (1, 2, 3.8) in world; the alignment turns world by 90 deg and shifts it by
+  // (10, 0, 1): ENU (8, 1, 4.8). The fix says (7.5, 1, 4.8): error (0.5, 0, 0).
+  const Eigen::Vector3d z(7.5, 1.0, 4.8);
   for (double w : {1.0, 0.25}) {
-    std::unique_ptr<ceres::CostFunction> f(
-        factors::GpsPositionFactor::Create(p_point, z, sqrt_information(Sigma, "gps"), w));
-    std::vector<Block> blocks = {quat_block(Tk), trans_block(Tk)};
+    std::unique_ptr<ceres::CostFunction> f(factors::GpsEnuFactor::Create(p_point, z, 0.5, 1.0, w));
+    std::vector<Block> blocks = {quat_block(Tk), trans_block(Tk),
+                                 Block{{M_PI / 2.0, 10.0, 0.0, 1.0}, false}};
     const Vec r = evaluate(*f, blocks, nullptr);
-    // sqrt(w) * (-0.5 / 0.5) on x: the weight multiplies the squared residual (equation 9).
-    EXPECT_NEAR(r(0), -std::sqrt(w), 1e-12);
+    // sqrt(w) * (0.5 / 0.5) on east: the weight multiplies the squared residual (equation 9).
+    EXPECT_NEAR(r(0), std::sqrt(w), 1e-12);
     EXPECT_NEAR(r(1), 0.0, 1e-12);
     EXPECT_NEAR(r(2), 0.0, 1e-12);
   }
+}
+
+// The folded factor of old fixes has exactly the cost of keeping each fix as its own factor on the
+// alignment (the poses fixed), up to a constant, for any alignment: compare cost differences.
+TEST(AlignmentStatistics, FoldedCostEqualsTheSumOfTheFixesCosts) {
+  sensors::Rng rng(21);
+  std::normal_distribution<double> n(0.0, 1.0);
+  AlignmentStatistics stats;
+  struct Fix {
+    Eigen::Vector3d a, b;
+    double sh, sv, w;
+  };
+  std::vector<Fix> fixes;
+  for (int i = 0; i < 40; ++i) {
+    Fix f{Eigen::Vector3d(30.0 * n(rng), 30.0 * n(rng), n(rng)), Eigen::Vector3d::Zero(),
+          0.3 + 0.5 * std::abs(n(rng)), 0.8 + std::abs(n(rng)), 0.1 + 0.9 * (i % 3) / 2.0};
+    const double psi = 0.4;
+    f.b = Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) * f.a + Eigen::Vector3d(5, -3, 2) +
+          Eigen::Vector3d(f.sh * n(rng), f.sh * n(rng), f.sv * n(rng));
+    stats.add(f.a, f.b, f.w / (f.sh * f.sh), f.w / (f.sv * f.sv));
+    fixes.push_back(f);
+  }
+  auto direct = [&](const double* x) {
+    double c = 0.0;
+    for (const Fix& f : fixes) {
+      std::unique_ptr<ceres::CostFunction> g(
+          factors::GpsEnuFactor::Create(f.a, f.b, f.sh, f.sv, f.w));
+      std::vector<Block> blocks = {Block{{0, 0, 0, 1}, true}, Block{{0, 0, 0}, false},
+                                   Block{{x[0], x[1], x[2], x[3]}, false}};
+      c += evaluate(*g, blocks, nullptr).squaredNorm();
+    }
+    return c;
+  };
+  auto folded = [&](const double* x) {
+    double r[4];
+    stats.residual(x, r);
+    return r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3];
+  };
+  const double x0[4] = {0.4, 5.0, -3.0, 2.0};
+  for (int trial = 0; trial < 20; ++trial) {
+    const double x[4] = {0.4 + 1.5 * n(rng), 5.0 + 10.0 * n(rng), -3.0 + 10.0 * n(rng),
+                         2.0 + n(rng)};
+    const double d_direct = direct(x) - direct(x0), d_folded = folded(x) - folded(x0);
+    EXPECT_NEAR(d_folded, d_direct, 1e-8 * (1.0 + std::abs(d_direct))) << trial;
+  }
+  // And its Jacobian (autodiff) against central differences.
+  std::unique_ptr<ceres::CostFunction> f(factors::AlignmentPriorFactor::Create(stats));
+  check_jacobians(*f, {Block{{0.9, 1.0, 2.0, 3.0}, false}});
 }
 
 TEST(SqrtInformation, WhitensAndRejectsBadCovariances) {
@@ -222,10 +273,18 @@ TEST(PoseGraph, RecoversTruthFromPerturbedInitialValues) {
     init.translation() += Eigen::Vector3d(0.5 * n(rng), 0.5 * n(rng), 0.5 * n(rng));
     graph.add_keyframe(init, truth[i - 1].inverse() * truth[i], Sigma);
   }
+  // ENU is world turned by 0.3 rad and shifted; the alignment starts 0.05 rad and 2 m off.
+  Eigen::Isometry3d T_enu_world = Eigen::Isometry3d::Identity();
+  T_enu_world.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_enu_world.translation() = Eigen::Vector3d(100.0, -50.0, 3.0);
+  Eigen::Isometry3d T_init = T_enu_world;
+  T_init.linear() = Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_init.translation() += Eigen::Vector3d(2.0, -1.0, 0.5);
+  graph.set_alignment(T_init);
   const Eigen::Vector3d lever(0.0, 0.0, 0.8);
-  for (std::size_t i = 5; i < truth.size(); i += 5) {
-    ASSERT_TRUE(graph.add_position_factor(static_cast<int>(i), lever, truth[i] * lever,
-                                          Eigen::Matrix3d::Identity() * 0.25, 1.0));
+  for (std::size_t i = 2; i < truth.size(); i += 2) {
+    graph.add_gps_factor(static_cast<int>(i), lever, T_enu_world * (truth[i] * lever), 0.5, 0.5,
+                         1.0);
   }
   const GraphSolveSummary s = graph.optimize();
   EXPECT_GT(s.initial_cost, 1.0);
@@ -235,6 +294,7 @@ TEST(PoseGraph, RecoversTruthFromPerturbedInitialValues) {
     EXPECT_LT(E.translation().norm(), 1e-5) << i;
     EXPECT_LT(Eigen::AngleAxisd(E.linear()).angle(), 1e-6) << i;
   }
+  EXPECT_LT((graph.T_enu_world().matrix() - T_enu_world.matrix()).cwiseAbs().maxCoeff(), 1e-6);
 }
 
 // Drifting odometry, unbiased GPS: the graph pulls the newest pose back towards the truth, and a
@@ -255,10 +315,15 @@ TEST(PoseGraph, WeightScalesThePullOfAFix) {
       T = T * step;
       graph.add_keyframe(T, step, Sigma);
     }
-    // The fix says the newest pose is 2 m to the left of the odometry.
-    graph.add_position_factor(20, Eigen::Vector3d::Zero(),
-                              T.translation() + Eigen::Vector3d(0, 2, 0),
-                              Eigen::Matrix3d::Identity() * 0.01, w);
+    // The fix says the newest pose is 2 m to the left of the odometry. The alignment is known
+    // here: the old fixes that pin it are folded factors (no free poses left for them).
+    graph.set_alignment(Eigen::Isometry3d::Identity());
+    for (int i = 0; i < 5; ++i) {  // keyframe 0 is the gauge: these fixes pin only the alignment
+      graph.add_gps_factor(0, Eigen::Vector3d(10.0 * (i % 2), 10.0 * (i / 2), 0.0),
+                           Eigen::Vector3d(10.0 * (i % 2), 10.0 * (i / 2), 0.0), 1e-3, 1e-3, 1.0);
+    }
+    graph.add_gps_factor(20, Eigen::Vector3d::Zero(), T.translation() + Eigen::Vector3d(0, 2, 0),
+                         0.1, 0.1, w);
     graph.optimize();
     return graph.pose(20).translation().y();
   };
@@ -282,13 +347,21 @@ TEST(PoseGraph, SlidingWindowKeepsTheNewestKeyframesFree) {
     graph.add_keyframe(T, step, Matrix6d::Identity() * 1e-4);
   }
   for (int k = 0; k < 20; ++k) EXPECT_EQ(graph.is_free(k), k >= 15) << k;
-  EXPECT_FALSE(graph.add_position_factor(3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                         Eigen::Matrix3d::Identity(), 1.0));
+  EXPECT_THROW(graph.add_gps_factor(19, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 1.0,
+                                    1.0, 1.0),
+               std::invalid_argument);  // before the alignment
+  graph.set_alignment(Eigen::Isometry3d::Identity());
+  // A fix of a keyframe that left the problem constrains the alignment alone.
+  graph.add_gps_factor(3, Eigen::Vector3d::Zero(), Eigen::Vector3d(3.0, 0.0, 0.0), 1.0, 1.0, 1.0);
+  EXPECT_EQ(graph.folded_gps_fixes(), 1);
   const GraphSolveSummary s = graph.optimize();
   EXPECT_EQ(s.free_keyframes, 5);
-  EXPECT_EQ(s.residual_blocks, 5);  // the between-factors into the 5 free keyframes
-  EXPECT_THROW(graph.add_position_factor(19, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                         Eigen::Matrix3d::Identity(), 0.0),
+  EXPECT_EQ(s.residual_blocks, 6);  // the between-factors into the 5 free keyframes + the folded
+  EXPECT_THROW(graph.add_gps_factor(19, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 1.0,
+                                    1.0, 0.0),
+               std::invalid_argument);
+  EXPECT_THROW(graph.add_gps_factor(20, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 1.0,
+                                    1.0, 1.0),
                std::invalid_argument);
   EXPECT_THROW(graph.pose(20), std::invalid_argument);
 }

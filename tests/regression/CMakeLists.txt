@@ -7,3 +7,9 @@ afrlio_add_test(NAME regression_smoke_table
   LABELS scenario TIMEOUT 600)
 target_include_directories(regression_smoke_table PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(regression_smoke_table afrlio)
+afrlio_add_test(NAME regression_tunnel_gps
+  SOURCES test_tunnel_gps.cpp
+  LIBS nlohmann_json::nlohmann_json Eigen3::Eigen
+  LABELS scenario slow TIMEOUT 900)
+target_include_directories(regression_tunnel_gps PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(regression_tunnel_gps afrlio)

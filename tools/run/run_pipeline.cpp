@@ -63,14 +63,17 @@ void copy_scenario(const std::filesystem::path& from, const std::filesystem::pat
 // The covariance of the odometry increment between two frames, [dtheta; dp]. A LiDAR-inertial
 // filter's absolute covariance hardly grows, so Sigma_cur - Sigma_prev understates how much an
 // increment drifts (measured on tunnel_gnss: absolute sigma 1-20 mm while the estimate drifted
-// metres). A drift model per metre travelled is its floor: sigma_p = 2 mm + 1% of the distance,
-// sigma_theta = 0.5 mrad + 1 mrad per metre, per axis; the larger of the two is kept.
+// metres). A drift model per metre travelled is its floor: sigma_p = 2 mm + 0.2% of the distance,
+// sigma_theta = 0.1 mrad + 0.1 mrad per metre, per axis; the larger of the two is kept. Measured
+// on tunnel_gnss (GPS off: 0.72 m final error over 760 m, about 0.1%), and chosen there: with the
+// looser 1% and 1 mrad/m the graph turned the poses by 2-3 deg (pitch too, which gravity pins) to
+// fit the fixes after the tunnel, and the adaptive APE was 1.9 m instead of 0.6 m.
 fusion::Matrix6d increment_covariance(const fusion::FrameEstimate& prev,
                                       const fusion::FrameEstimate& cur) {
   fusion::Matrix6d Sigma = fusion::increment_covariance_from_absolute(prev.pose_cov, cur.pose_cov);
   const double d =
       (cur.T_world_body.translation() - prev.T_world_body.translation()).norm();
-  const double sigma_theta = 5e-4 + 1e-3 * d, sigma_p = 2e-3 + 1e-2 * d;
+  const double sigma_theta = 1e-4 + 1e-4 * d, sigma_p = 2e-3 + 2e-3 * d;
   for (int i = 0; i < 3; ++i) {
     Sigma(i, i) = std::max(Sigma(i, i), sigma_theta * sigma_theta);
     Sigma(i + 3, i + 3) = std::max(Sigma(i + 3, i + 3), sigma_p * sigma_p);
@@ -207,13 +210,11 @@ RunOutcome run_scenario(const RunOptions& opt) {
     sample.Sigma_increment = prev_estimate
                                  ? increment_covariance(*prev_estimate, *estimate)
                                  : fusion::Matrix6d::Identity() * 1e-6;
-    if (radar_report.ego_velocity_valid) {
-      const Eigen::Matrix3d R_world_radar = estimate->T_world_body.linear() * rig.T_body_radar.linear();
-      sample.v_odom_body = R_world_radar * radar_report.v_radar;
-      sample.Sigma_v_odom = R_world_radar * radar_report.v_radar_cov * R_world_radar.transpose();
-    } else {
-      sample.v_odom_body = estimate->v_world;
-    }
+    const Eigen::Matrix3d R_world_radar = estimate->T_world_body.linear() * rig.T_body_radar.linear();
+    fusion::set_sample_velocity(sample, radar_report.ego_velocity_valid,
+                                R_world_radar * radar_report.v_radar,
+                                R_world_radar * radar_report.v_radar_cov * R_world_radar.transpose(),
+                                estimate->v_world);
     const auto tb = Clock::now();
     backend.add_odometry(sample);
     fusion_ms.push_back(step_ms + ms_since(tb));
