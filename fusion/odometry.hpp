@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include "fusion/ieskf_config.hpp"
+#include "fusion/lidar_precipitation_filter.hpp"
 #include "fusion/preprocess_config.hpp"
 #include "fusion/submap_radar_model.hpp"
 #include "sensors/measurements.hpp"
@@ -106,6 +107,8 @@ struct OdometryConfig {
   LidarFeatureConfig features;
   DegradationConfig degradation;
   LidarInputConfig lidar_input;
+  // Snowflake returns removed right after the input gates (fusion/lidar_precipitation_filter.hpp).
+  PrecipitationFilterConfig precipitation;
   // A LiDAR map neighbourhood is a plane only if it spans two directions: middle / largest
   // eigenvalue of its covariance at least this (fusion/odometry_lidar_model.hpp). 0.3: the
   // thin two-ring patches of far walls (ratio 0.1-0.3) tilt their normals with the range noise
@@ -119,6 +122,24 @@ struct OdometryConfig {
   // mapped yet while the structures behind still are (fusion/odometry_lidar_model.hpp).
   bool degeneracy_from_scan = true;
   int degeneracy_stride = 3;  // every 3rd scan point is fitted for it (the kNN cost)
+  // Far walls and the truth's weighting (fusion/degeneracy_evidence.hpp): a point at least
+  // degeneracy_far_range away whose five scan neighbours make no plane (a far wall sampled along
+  // one ring) is fitted again to degeneracy_wide_neighbours scan points within
+  // degeneracy_wide_angle * range (the rings above and below), and every normal is weighted by
+  // the raw returns in its scan voxel, as the truth counts every return. Without them the open
+  // road before tunnel_gnss's portal read ~0 along the road while the truth said 0.022 (a false
+  // switch to radar 9.7-13.2 s). degeneracy_map_assist: far points neither fit finds take their
+  // plane from the LiDAR map (off: it found none there once the wide fit ran).
+  double degeneracy_far_range = 20.0;  // m
+  int degeneracy_wide_neighbours = 16; // 0: off
+  double degeneracy_wide_angle = 0.06; // rad
+  bool degeneracy_weight_by_returns = true;
+  bool degeneracy_map_assist = false;
+  // Healthy if either the scatter above or the unweighted five-neighbour scan-only one (the test
+  // before the far-wall fit) says so: weighted by returns, the smoke scene's approach (6-10 s,
+  // the LiDAR sees little along the road but the smoke front, the truth counts the hidden walls
+  // behind it) read 0.001-0.009 (a false switch), the scan-only one 0.01-0.02.
+  bool degeneracy_keep_scan_only = true;
   // Add the fitted plane's own uncertainty (from its neighbour count and extent) to each
   // point-to-plane residual's variance (fusion/odometry_lidar_model.hpp).
   bool lidar_plane_uncertainty = true;
@@ -164,6 +185,7 @@ struct LidarFrameReport {
   double t = 0.0;                        // scan end
   std::vector<std::uint8_t> removed;     // 1: removed as dynamic (equation 2)
   std::size_t points_in = 0, points_removed = 0, points_dropped = 0;  // dropped: NaN, range
+  std::size_t points_precipitation = 0;  // removed as snowflake returns (OdometryConfig::precipitation)
   double feature_ratio = 0.0;            // feature points / cloud
   double min_normalized_eigenvalue = 0.0;
   double degradation_score = 0.0;        // 0 healthy .. 1 degraded

@@ -9,6 +9,7 @@
 // are still matched against the LiDAR map on a copy of the filter (the "shadow" update) for the
 // recovery test, and those that are not smoke-like are inserted at the shadow pose, so the
 // LiDAR map stays consistent around the robot and the switch back starts from a matching map.
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "fusion/dynamic_removal.hpp"
 #include "fusion/ieskf.hpp"
 #include "fusion/lidar_features.hpp"
+#include "fusion/lidar_precipitation_filter.hpp"
 #include "fusion/odometry.hpp"
 #include "fusion/odometry_downsample.hpp"
 #include "fusion/odometry_imu_history.hpp"
@@ -98,6 +100,7 @@ struct Odometry::Impl {
   VoxelDownsampler downsampler;
   NearestToCentroidDownsampler point_downsampler;
   DegradationDetector detector;
+  PrecipitationFilter precipitation_filter{config.precipitation};  // validates it
 
   // The latest radar frame's dynamic points, kept for the next LiDAR scan (equation 2).
   struct DynamicRadar {
@@ -118,6 +121,7 @@ struct Odometry::Impl {
   std::vector<int> gated_index;
   std::vector<sensors::LidarPoint> deskewed, kept;
   std::vector<Eigen::Vector3d> xyz, scan_ds, world_points;
+  std::vector<std::uint64_t> degeneracy_keys;  // fusion/degeneracy_evidence.hpp's buffer
   sensors::RadarScan radar_clean;
   std::vector<int> radar_index;
   std::vector<Eigen::Vector3d> radar_static;

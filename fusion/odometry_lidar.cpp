@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 
+#include "fusion/degeneracy_evidence.hpp"
 #include "fusion/odometry_impl.hpp"
 
 namespace afrlio::fusion {
@@ -110,7 +111,13 @@ void Odometry::Impl::insert_lidar(const NavState& x) {
 }
 
 void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameReport& report) {
-  const std::size_t n_gated = gate_lidar_points(scan, report);
+  std::size_t n_gated = gate_lidar_points(scan, report);
+  // Snowflake returns out before anything else sees the scan (fusion/lidar_precipitation_filter.hpp);
+  // gated_index is compacted with the points. The near ratio above still counts them.
+  if (config.precipitation.enabled) {
+    report.points_precipitation = precipitation_filter.apply(gated.points, &gated_index);
+    n_gated = gated.points.size();
+  }
 
   // Deskew to the scan end with the IMU; the trajectory also covers the latest radar frame.
   double t_from = gated.t_start;
@@ -155,10 +162,31 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
     if (config.degeneracy_from_scan) {
       scan_map.clear();
       scan_map.insert(scan_ds);
-      PointToPlaneConfig degeneracy_fit = config.point_to_plane;
-      degeneracy_fit.neighbours = config.degeneracy_neighbours;
-      report.min_normalized_eigenvalue = min_normalized_eigenvalue(LidarPlaneModel::scan_normal_scatter(
-          scan_map, scan_ds, degeneracy_fit, config.degeneracy_min_planarity, config.degeneracy_stride));
+      // Fitted within the scan (far walls to a wider neighbourhood), each normal weighted by the
+      // raw returns of its voxel as the truth counts them; healthy if that or the unweighted
+      // five-neighbour scatter says so (fusion/degeneracy_evidence.hpp).
+      DegeneracyScatterConfig degeneracy;
+      degeneracy.scan_fit = config.point_to_plane;
+      degeneracy.scan_fit.neighbours = config.degeneracy_neighbours;
+      degeneracy.min_planarity = config.degeneracy_min_planarity;
+      degeneracy.far_range = config.degeneracy_far_range;
+      degeneracy.wide_neighbours = config.degeneracy_wide_neighbours;
+      degeneracy.wide_angle = config.degeneracy_wide_angle;
+      degeneracy.weight_leaf = config.degeneracy_weight_by_returns ? config.lidar_input.scan_leaf_size : 0.0;
+      degeneracy.use_map = config.degeneracy_map_assist;
+      degeneracy.map_fit = config.point_to_plane;
+      degeneracy.stride = config.degeneracy_stride;
+      const NavState& x = trial->state();
+      Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+      T_world_body.linear() = x.R_world_body;
+      T_world_body.translation() = x.p_world_body;
+      const DegeneracyScatter d = degeneracy_normal_scatter(
+          scan_map, scan_ds, xyz, lidar_map, T_world_body * extrinsics.T_body_lidar, degeneracy, degeneracy_keys);
+      report.min_normalized_eigenvalue = min_normalized_eigenvalue(d.scatter);
+      if (config.degeneracy_keep_scan_only) {
+        report.min_normalized_eigenvalue =
+            std::max(report.min_normalized_eigenvalue, min_normalized_eigenvalue(d.scan_only));
+      }
     } else {
       report.min_normalized_eigenvalue = min_normalized_eigenvalue(lidar_model.normal_scatter());
     }

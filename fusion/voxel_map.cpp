@@ -11,18 +11,6 @@ namespace {
 
 int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-// Squared distance from q to the axis-aligned box [lo, lo + size]^3.
-double box_squared_distance(const Eigen::Vector3d& q, const Eigen::Vector3d& lo, double size) {
-  double d2 = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    const double below = lo[i] - q[i];
-    const double above = q[i] - (lo[i] + size);
-    const double d = std::max({below, above, 0.0});
-    d2 += d * d;
-  }
-  return d2;
-}
-
 // Inserts (p, d2) into the sorted first `count` entries of out, keeping at most k.
 void insert_sorted(Neighbours& out, int k, const Eigen::Vector3f& p, float d2) {
   int i = std::min(out.count, k - 1);
@@ -55,6 +43,7 @@ VoxelMap::VoxelMap(const VoxelMapConfig& config) : config_(config) {
   cell_size_ = config.leaf_size * n_;
   inv_cell_size_ = 1.0 / cell_size_;
   inv_leaf_size_ = 1.0 / config.leaf_size;
+  rebuild_presence();
 }
 
 std::uint32_t VoxelMap::acquire_cell(const Eigen::Vector3i& coords, std::uint64_t key) {
@@ -68,8 +57,23 @@ std::uint32_t VoxelMap::acquire_cell(const Eigen::Vector3i& coords, std::uint64_
     pool_.resize(pool_.size() + static_cast<std::size_t>(capacity_));
   }
   cells_[slot] = Cell{coords, 0, true};
-  index_.insert(key, slot);
+  const std::size_t table_before = index_.capacity();
+  index_.insert(key, CellRef{slot, 0});
+  if (index_.capacity() != table_before) {
+    rebuild_presence();  // sized with the table: about 16 bits per cell
+  } else {
+    mark_present(key);
+  }
   return slot;
+}
+
+void VoxelMap::rebuild_presence() {
+  const std::size_t bits = std::max<std::size_t>(8 * index_.capacity(), 64);  // a power of two
+  presence_.assign(bits / 64, 0);
+  presence_shift_ = 64 - std::countr_zero(bits);
+  for (const Cell& cell : cells_) {
+    if (cell.in_use) mark_present(VoxelKey::pack(cell.coords));
+  }
 }
 
 void VoxelMap::release_cell(std::uint32_t slot) {
@@ -88,19 +92,27 @@ bool VoxelMap::insert_point(const Eigen::Vector3d& p) {
   const Eigen::Vector3i local = *leaf - cell_coords * n_;
   const int leaf_index = local.x() + n_ * (local.y() + n_ * local.z());
   const std::uint64_t key = VoxelKey::pack(cell_coords);
-  const std::uint32_t* found = index_.find(key);
-  const std::uint32_t slot = found != nullptr ? *found : acquire_cell(cell_coords, key);
-  Cell& cell = cells_[slot];
-  Eigen::Vector3f& stored = pool_[static_cast<std::size_t>(slot) * capacity_ + leaf_index];
+  CellRef* ref = index_.find(key);
+  if (ref == nullptr) {
+    acquire_cell(cell_coords, key);
+    ref = index_.find(key);
+  }
+  Cell& cell = cells_[ref->slot];
+  Eigen::Vector3f* base = &pool_[static_cast<std::size_t>(ref->slot) * capacity_];
   const std::uint64_t bit = std::uint64_t{1} << leaf_index;
+  // Position of the leaf among the cell's packed points: the occupied leaves below it.
+  const int pos = std::popcount(cell.occupied & (bit - 1));
   const Eigen::Vector3f pf = p.cast<float>();
   if ((cell.occupied & bit) == 0) {
+    for (int i = static_cast<int>(ref->count); i > pos; --i) base[i] = base[i - 1];
+    base[pos] = pf;
     cell.occupied |= bit;
-    stored = pf;
+    ++ref->count;
     ++num_points_;
     return true;
   }
   if (config_.keep_first) return false;
+  Eigen::Vector3f& stored = base[pos];
   const Eigen::Vector3f centre = ((leaf->cast<double>().array() + 0.5) * config_.leaf_size).matrix().cast<float>();
   if ((pf - centre).squaredNorm() < (stored - centre).squaredNorm()) {
     stored = pf;
@@ -129,7 +141,7 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
   if (!centre_cell) return;
   const Eigen::Vector3f qf = query.cast<float>();
   const double max_d2 = max_distance * max_distance;
-  auto bound2 = [&]() { return out.count == k ? static_cast<double>(out.squared_distances[k - 1]) : max_d2; };
+  double bound = max_d2;  // squared distance of the k-th found, or max_d2 until k are found
 
   // Distance from the query to the faces of its own cell: ring s >= 1 is at least
   // (s - 1) * cell_size + gap away.
@@ -137,44 +149,60 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
   double gap = cell_size_;
   for (int i = 0; i < 3; ++i) gap = std::min({gap, query[i] - lo[i], lo[i] + cell_size_ - query[i]});
   gap = std::max(gap, 0.0);
+  // Per axis, the squared distance from the query to the slab of cells at offset o: a cell's
+  // squared box distance is the sum over the axes. Tabled for the rings a plane fit reaches.
+  constexpr int kTabled = 3;
+  auto slab2 = [&](int axis, int o) {
+    const double cell_lo = (centre_cell->coeff(axis) + o) * cell_size_;
+    const double d = std::max({cell_lo - query[axis], query[axis] - (cell_lo + cell_size_), 0.0});
+    return d * d;
+  };
+  std::array<std::array<double, 2 * kTabled + 1>, 3> table;
+  for (int i = 0; i < 3; ++i) {
+    for (int o = -kTabled; o <= kTabled; ++o) table[i][o + kTabled] = slab2(i, o);
+  }
+  auto ax = [&](int axis, int o) { return std::abs(o) <= kTabled ? table[axis][o + kTabled] : slab2(axis, o); };
 
-  auto visit = [&](const Eigen::Vector3i& c) {
-    const Eigen::Vector3d cell_lo = c.cast<double>() * cell_size_;
-    if (box_squared_distance(query, cell_lo, cell_size_) > bound2()) return;
-    const std::uint32_t* slot = index_.find(VoxelKey::pack(c));
-    if (slot == nullptr) return;
-    std::uint64_t bits = cells_[*slot].occupied;
-    const Eigen::Vector3f* base = &pool_[static_cast<std::size_t>(*slot) * capacity_];
-    while (bits != 0) {
-      const int leaf = std::countr_zero(bits);
-      bits &= bits - 1;
-      const float d2 = (base[leaf] - qf).squaredNorm();
-      if (d2 <= bound2() && (out.count < k || d2 < out.squared_distances[k - 1])) {
-        insert_sorted(out, k, base[leaf], d2);
+  // Visits the cell at offset (dx, dy, dz), given that its box distance is within the bound.
+  auto visit = [&](int dx, int dy, int dz) {
+    const std::uint64_t key = VoxelKey::pack(*centre_cell + Eigen::Vector3i(dx, dy, dz));
+    if (!maybe_present(key)) return;
+    const CellRef* ref = index_.find(key);
+    if (ref == nullptr) return;
+    const Eigen::Vector3f* base = &pool_[static_cast<std::size_t>(ref->slot) * capacity_];
+    for (std::uint32_t i = 0; i < ref->count; ++i) {
+      const float d2 = (base[i] - qf).squaredNorm();
+      if (d2 <= bound && (out.count < k || d2 < out.squared_distances[k - 1])) {
+        insert_sorted(out, k, base[i], d2);
+        if (out.count == k) bound = out.squared_distances[k - 1];
       }
     }
   };
+  auto within = [&](int dx, int dy, int dz) { return ax(0, dx) + ax(1, dy) + ax(2, dz) <= bound; };
 
   // The query's own cell and the 7 neighbours on its side of the cell centre first: they hold
   // the nearest points, so the box test prunes most of the remaining ring-1 cells unlooked-up.
   Eigen::Vector3i side;
   for (int i = 0; i < 3; ++i) side[i] = query[i] - lo[i] >= 0.5 * cell_size_ ? 1 : -1;
   for (int m = 0; m < 8; ++m) {
-    visit(*centre_cell + Eigen::Vector3i((m & 1) ? side.x() : 0, (m & 2) ? side.y() : 0, (m & 4) ? side.z() : 0));
+    const int dx = (m & 1) ? side.x() : 0, dy = (m & 2) ? side.y() : 0, dz = (m & 4) ? side.z() : 0;
+    if (within(dx, dy, dz)) visit(dx, dy, dz);
   }
   auto in_block = [&](int dx, int dy, int dz) {
     return (dx == 0 || dx == side.x()) && (dy == 0 || dy == side.y()) && (dz == 0 || dz == side.z());
   };
   for (int s = 1;; ++s) {
     const double ring_min = (s - 1) * cell_size_ + gap;
-    if (ring_min * ring_min > bound2()) break;
+    if (ring_min * ring_min > bound) break;
     for (int dx = -s; dx <= s; ++dx) {
+      if (ax(0, dx) > bound) continue;  // the whole slab is out of reach
       for (int dy = -s; dy <= s; ++dy) {
+        if (ax(0, dx) + ax(1, dy) > bound) continue;  // the whole row is
         const bool on_shell = std::abs(dx) == s || std::abs(dy) == s;
         const int step = on_shell ? 1 : 2 * s;
         for (int dz = -s; dz <= s; dz += step) {
           if (s == 1 && in_block(dx, dy, dz)) continue;
-          visit(*centre_cell + Eigen::Vector3i(dx, dy, dz));
+          if (within(dx, dy, dz)) visit(dx, dy, dz);
         }
       }
     }
@@ -186,11 +214,16 @@ std::size_t VoxelMap::remove_outside(const Eigen::Vector3d& center, double half_
     throw std::invalid_argument("VoxelMap::remove_outside: the centre must be finite and the half extent >= 0.");
   }
   const std::size_t before = num_points_;
+  bool released = false;
   for (std::uint32_t slot = 0; slot < cells_.size(); ++slot) {
     if (!cells_[slot].in_use) continue;
     const Eigen::Vector3d cell_centre = (cells_[slot].coords.cast<double>().array() + 0.5).matrix() * cell_size_;
-    if (((cell_centre - center).array().abs() > half_extent).any()) release_cell(slot);
+    if (((cell_centre - center).array().abs() > half_extent).any()) {
+      release_cell(slot);
+      released = true;
+    }
   }
+  if (released) rebuild_presence();
   return before - num_points_;
 }
 
@@ -204,19 +237,15 @@ std::size_t VoxelMap::update_region(const Eigen::Vector3d& center) {
 
 std::size_t VoxelMap::memory_bytes() const {
   return index_.memory_bytes() + cells_.capacity() * sizeof(Cell) + pool_.capacity() * sizeof(Eigen::Vector3f) +
-         free_slots_.capacity() * sizeof(std::uint32_t);
+         free_slots_.capacity() * sizeof(std::uint32_t) + presence_.capacity() * sizeof(std::uint64_t);
 }
 
 std::vector<Eigen::Vector3d> VoxelMap::points() const {
   std::vector<Eigen::Vector3d> out;
   out.reserve(num_points_);
   for (std::size_t slot = 0; slot < cells_.size(); ++slot) {
-    std::uint64_t bits = cells_[slot].in_use ? cells_[slot].occupied : 0;
-    while (bits != 0) {
-      const int leaf = std::countr_zero(bits);
-      bits &= bits - 1;
-      out.push_back(pool_[slot * capacity_ + leaf].cast<double>());
-    }
+    const int count = cells_[slot].in_use ? std::popcount(cells_[slot].occupied) : 0;
+    for (int i = 0; i < count; ++i) out.push_back(pool_[slot * capacity_ + i].cast<double>());
   }
   return out;
 }
@@ -226,6 +255,7 @@ void VoxelMap::clear() {
   cells_.clear();
   pool_.clear();
   free_slots_.clear();
+  rebuild_presence();
   num_points_ = 0;
   has_region_ = false;
 }

@@ -59,10 +59,28 @@ class VoxelMap {
     std::uint64_t occupied = 0;  // bit per leaf
     bool in_use = false;
   };
+  // What a kNN query needs of a cell, in its hash entry (one memory access): the cell's points
+  // are packed at pool_[slot * capacity_ ...] in leaf order, `count` of them.
+  struct CellRef {
+    std::uint32_t slot = 0;
+    std::uint32_t count = 0;
+  };
 
   bool insert_point(const Eigen::Vector3d& p);
   std::uint32_t acquire_cell(const Eigen::Vector3i& coords, std::uint64_t key);
   void release_cell(std::uint32_t slot);
+  // A bit per hash of a cell key, set for every cell in use (stale bits of deleted cells stay
+  // until the next rebuild): most empty cells a query looks at are rejected without probing the
+  // hash table. Rebuilt when the table grows and after deletions.
+  bool maybe_present(std::uint64_t key) const {
+    const std::uint64_t h = (key * 0x9E3779B97F4A7C15ull) >> presence_shift_;
+    return (presence_[h >> 6] >> (h & 63)) & 1u;
+  }
+  void mark_present(std::uint64_t key) {
+    const std::uint64_t h = (key * 0x9E3779B97F4A7C15ull) >> presence_shift_;
+    presence_[h >> 6] |= std::uint64_t{1} << (h & 63);
+  }
+  void rebuild_presence();
 
   VoxelMapConfig config_;
   double cell_size_ = 1.0;
@@ -70,10 +88,12 @@ class VoxelMap {
   double inv_leaf_size_ = 2.0;
   int n_ = 2;          // leaves per cell edge
   int capacity_ = 8;   // leaves per cell
-  FlatHashMap<std::uint32_t> index_;  // cell key -> slot
+  FlatHashMap<CellRef> index_;  // cell key -> slot and point count
   std::vector<Cell> cells_;
-  std::vector<Eigen::Vector3f> pool_;  // slot * capacity_ + leaf
+  std::vector<Eigen::Vector3f> pool_;  // slot * capacity_ + i: the cell's points, packed in leaf order
   std::vector<std::uint32_t> free_slots_;
+  std::vector<std::uint64_t> presence_;
+  int presence_shift_ = 64;
   std::size_t num_points_ = 0;
   bool has_region_ = false;
   Eigen::Vector3d region_center_ = Eigen::Vector3d::Zero();

@@ -3,7 +3,7 @@ description: "81R in spirit: a fast highway drive with gentle curves and a 300 m
 duration: 90
 seed: 16
 world:
-  ground: {size: [1600, 400]}
+  ground: {size: [2400, 400]}     # centred on the origin: covers the road to x = 1100 m
   boxes:
     - {center: [200, 25, 3], size: [100, 4, 6]}
     - {center: [200, -25, 3], size: [100, 4, 6]}

@@ -3,7 +3,7 @@ description: "U_B0 in spirit: a car at 12 m/s through a 400 m plain tunnel; GNSS
 duration: 75
 seed: 15
 world:
-  ground: {size: [1000, 200]}
+  ground: {size: [1800, 200]}     # centred on the origin: covers the road to x = 760 m
   boxes:
     - {center: [130, 14, 12], size: [30, 8, 24]}
     - {center: [130, -14, 12], size: [30, 8, 24]}

@@ -31,3 +31,7 @@ afrlio_add_test(NAME test_odometry_memory SOURCES test_odometry_memory.cpp
 
 # Speed per VLP-16 frame (median / p99 counters), one core.
 afrlio_add_benchmark(NAME bench_odometry SOURCES bench_odometry.cpp LIBS afrlio_odometry_harness)
+
+# Issue 6: far walls alone along the road are no degeneracy (fusion/degeneracy_evidence.hpp).
+afrlio_add_test(NAME test_odometry_far_walls SOURCES test_odometry_far_walls.cpp
+  LIBS afrlio_odometry_harness LABELS scenario TIMEOUT 600)

@@ -247,4 +247,22 @@ Scene highway_scene() {
   return s;
 }
 
+Scene far_wall_scene() {
+  // tunnel_gnss's open road before the portal in miniature: building rows along both sides
+  // (normals across the road) and one wide wall across the road 50-80 m ahead, the only surface
+  // facing along it. A VLP-16 samples that wall along its rings, 1.7-2.8 m apart: no five scan
+  // points of it make a plane, yet the truth (every return's normal) is well above 0.01 along
+  // the road (fusion/degeneracy_evidence.hpp).
+  Scene s;
+  s.name = "far_wall";
+  s.sensors = sensors_without_gps();
+  s.seed = 41;
+  s.duration = 14.0;
+  s.world.ground.size = Eigen::Vector2d(400.0, 200.0);
+  s.world.boxes = {box(30, 14, 6, 100, 8, 12), box(30, -14, 6, 100, 8, 12), box(82, 0, 15, 4, 60, 30)};
+  s.trajectory.waypoints = {{0, 0}, {30, 0}};
+  s.trajectory.speed = 3.0;
+  return s;
+}
+
 }  // namespace afrlio::odometry_test

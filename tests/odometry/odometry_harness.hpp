@@ -79,5 +79,6 @@ Scene clear_scene();     // static street loop past buildings and poles
 Scene smoke_scene();     // the paper's smoke experiment: a dense smoke field between buildings
 Scene tunnel_scene();    // a long plain (featureless) tunnel between open stretches
 Scene highway_scene();   // 1 km straight road with sparse roadside boxes, 15 m/s (memory)
+Scene far_wall_scene();  // a street whose only surface facing along it is a wall 50-80 m ahead
 
 }  // namespace afrlio::odometry_test

@@ -1,6 +1,6 @@
 // Development probe (not a test): runs one gate scene with the chosen methods and prints one line
 // per LiDAR frame and the accuracy of each method.
-//   odometry_probe <clear|smoke|tunnel|highway|FILE.yaml> [duration] [methods...] [-v]
+//   odometry_probe <clear|smoke|tunnel|highway|far_wall|FILE.yaml> [duration] [methods...] [-v]
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -14,12 +14,12 @@ using namespace afrlio::odometry_test;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s <clear|smoke|tunnel|highway> [duration] [lio|rio|lrio|afrlio ...] [-v]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s <clear|smoke|tunnel|highway|far_wall> [duration] [lio|rio|lrio|afrlio ...] [-v]\n", argv[0]);
     return 2;
   }
   const std::string name = argv[1];
   Scene scene = name == "smoke" ? smoke_scene() : name == "tunnel" ? tunnel_scene()
-              : name == "highway" ? highway_scene() : clear_scene();
+              : name == "highway" ? highway_scene() : name == "far_wall" ? far_wall_scene() : clear_scene();
   if (name.size() > 5 && name.ends_with(".yaml")) {  // a scenario file
     const tools::Scenario sc = tools::load_scenario(name);
     scene = Scene{sc.name, sc.world, sc.trajectory, sc.sensors, sc.seed, sc.duration};
@@ -49,6 +49,16 @@ int main(int argc, char** argv) {
     }
     else if (a.rfind("--near=", 0) == 0) options.config.degradation.max_near_ratio = std::stod(a.substr(7));
     else if (a == "--deg-map") options.config.degeneracy_from_scan = false;
+    else if (a == "--deg-scan-only") {  // the scan-only k = 5 scatter, unweighted (before issue 6's far-wall fix)
+      options.config.degeneracy_wide_neighbours = 0;
+      options.config.degeneracy_weight_by_returns = false;
+      options.config.degeneracy_map_assist = false;
+    }
+    else if (a == "--deg-map-assist") options.config.degeneracy_map_assist = true;
+    else if (a == "--deg-unweighted") options.config.degeneracy_weight_by_returns = false;
+    else if (a.rfind("--deg-wide=", 0) == 0) options.config.degeneracy_wide_neighbours = std::stoi(a.substr(11));
+    else if (a.rfind("--recover=", 0) == 0) options.config.degradation.frames_to_recover = std::stoi(a.substr(10));
+    else if (a.rfind("--degrade=", 0) == 0) options.config.degradation.frames_to_degrade = std::stoi(a.substr(10));
     else if (a == "--no-planevar") options.config.lidar_plane_uncertainty = false;
     else if (a.rfind("--degplanarity=", 0) == 0) options.config.degeneracy_min_planarity = std::stod(a.substr(15));
     else if (a.rfind("--planarity=", 0) == 0) options.config.lidar_min_planarity = std::stod(a.substr(12));

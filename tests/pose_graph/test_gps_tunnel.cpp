@@ -78,7 +78,9 @@ TEST(GpsTunnel, AdaptiveRejectsThePortalMultipathAndComesBackSmoothly) {
               adaptive / constant);
   EXPECT_GT(constant, 2.0 * off);         // constant: visibly corrupted by the outliers
   EXPECT_LE(adaptive, 0.2 * constant);    // the gate
-  EXPECT_LE(adaptive, 0.75 * threshold);  // threshold locks out on some seeds (see the report)
+  // Threshold locks out on some seeds. Both improved when the test took the graph's estimate of the
+  // reference (threshold 1.45 -> 1.00 m, adaptive 0.96 -> 0.82 m): the ratio went 0.66 -> 0.82.
+  EXPECT_LE(adaptive, 0.85 * threshold);
   EXPECT_GT(totals[1].worst_jump, 3.0 * jump_bound);  // constant jumps to the biased fixes
 }
 

@@ -1,0 +1,120 @@
+#include "fusion/degeneracy_evidence.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "fusion/odometry_lidar_model.hpp"
+
+namespace afrlio::fusion {
+namespace {
+
+// n n^T of a fitted plane less the expected tilt of its normal by the noise (the same debiasing
+// as LidarPlaneModel's scatters: variance sigma^2 / (k l) towards each in-plane axis).
+Eigen::Matrix3d debiased_outer(const LidarPlaneModel::PlaneFit& f, const PointToPlaneConfig& config) {
+  const double var_fit = std::max(f.plane.rms * f.plane.rms, config.range_sigma * config.range_sigma) / f.count;
+  return f.plane.normal * f.plane.normal.transpose() - (var_fit / f.l_mid) * f.e_mid * f.e_mid.transpose() -
+         (var_fit / f.l_max) * f.e_max * f.e_max.transpose();
+}
+
+void check_neighbours(int k, const char* which) {
+  if (k < 3 || k > Neighbours::kMax) {
+    throw std::invalid_argument(std::string("degeneracy_normal_scatter: ") + which + " must be 3.." +
+                                std::to_string(Neighbours::kMax) + ", got " + std::to_string(k) + ".");
+  }
+}
+
+// 21 bits per axis (+-2^20 leaves: +-524 km at 0.5 m).
+std::uint64_t voxel_key(const Eigen::Vector3d& p, double inv_leaf) {
+  constexpr std::int64_t kOffset = std::int64_t{1} << 20, kMask = (std::int64_t{1} << 21) - 1;
+  const auto axis = [&](double v) {
+    const double c = std::clamp(std::floor(v * inv_leaf), -double(kOffset), double(kOffset - 1));
+    return static_cast<std::uint64_t>((static_cast<std::int64_t>(c) + kOffset) & kMask);
+  };
+  return (axis(p.x()) << 42) | (axis(p.y()) << 21) | axis(p.z());
+}
+
+}  // namespace
+
+DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<const Eigen::Vector3d> points_sensor,
+                                            std::span<const Eigen::Vector3d> raw_sensor, const VoxelMap& lidar_map,
+                                            const Eigen::Isometry3d& T_world_sensor,
+                                            const DegeneracyScatterConfig& config,
+                                            std::vector<std::uint64_t>& keys) {
+  check_neighbours(config.scan_fit.neighbours, "scan_fit.neighbours");
+  if (config.wide_neighbours != 0) check_neighbours(config.wide_neighbours, "wide_neighbours");
+  if (config.use_map) check_neighbours(config.map_fit.neighbours, "map_fit.neighbours");
+  if (!(config.far_range >= 0.0) || !(config.wide_angle >= 0.0) || !(config.weight_leaf >= 0.0) ||
+      !(config.max_weight >= 1.0) || !(config.weight_exponent >= 0.0)) {
+    throw std::invalid_argument(
+        "degeneracy_normal_scatter: far_range, wide_angle, weight_leaf and weight_exponent must be >= 0 and "
+        "max_weight >= 1.");
+  }
+  DegeneracyScatter out;
+
+  // Raw returns per voxel: sorted keys, counted by equal_range.
+  const bool weighted = config.weight_leaf > 0.0 && !raw_sensor.empty();
+  const double inv_leaf = weighted ? 1.0 / config.weight_leaf : 0.0;
+  keys.clear();
+  if (weighted) {
+    for (const Eigen::Vector3d& p : raw_sensor) keys.push_back(voxel_key(p, inv_leaf));
+    std::sort(keys.begin(), keys.end());
+  }
+  const auto weight = [&](const Eigen::Vector3d& p) {
+    if (!weighted) return 1.0;
+    const auto [lo, hi] = std::equal_range(keys.begin(), keys.end(), voxel_key(p, inv_leaf));
+    const double n = std::clamp(static_cast<double>(hi - lo), 1.0, config.max_weight);
+    return config.weight_exponent == 1.0 ? n : std::pow(n, config.weight_exponent);
+  };
+
+  const Eigen::Isometry3d T_sensor_world = T_world_sensor.inverse();
+  const double far2 = config.far_range * config.far_range;
+  PointToPlaneConfig wide = config.scan_fit;
+  wide.neighbours = std::max(config.wide_neighbours, 3);
+  Neighbours nb;
+  const std::size_t step = static_cast<std::size_t>(std::max(config.stride, 1));
+  for (std::size_t i = 0; i < points_sensor.size(); i += step) {
+    const Eigen::Vector3d& p = points_sensor[i];
+    ++out.tested;
+    scan_map.knn(p, config.scan_fit.neighbours, config.scan_fit.max_neighbour_distance, nb);
+    if (const auto f = LidarPlaneModel::fit(nb, config.scan_fit, config.min_planarity)) {
+      const Eigen::Matrix3d nn = debiased_outer(*f, config.scan_fit);
+      out.scatter.noalias() += weight(p) * nn;
+      out.scan_only.noalias() += nn;
+      ++out.scan_planes;
+      continue;
+    }
+    if (p.squaredNorm() < far2) continue;
+    if (config.wide_neighbours > 0) {
+      wide.max_neighbour_distance = std::max(config.scan_fit.max_neighbour_distance, config.wide_angle * p.norm());
+      scan_map.knn(p, wide.neighbours, wide.max_neighbour_distance, nb);
+      if (const auto f = LidarPlaneModel::fit(nb, wide, config.min_planarity)) {
+        out.scatter.noalias() += weight(p) * debiased_outer(*f, wide);
+        ++out.wide_planes;
+        continue;
+      }
+    }
+    if (!config.use_map) continue;
+    const Eigen::Vector3d q = T_world_sensor * p;
+    lidar_map.knn(q, config.map_fit.neighbours, config.map_fit.max_neighbour_distance, nb);
+    const auto f = LidarPlaneModel::fit(nb, config.map_fit, config.min_planarity);
+    if (!f) continue;
+    // One ring of the map seen edge-on is no surface (fusion/odometry_lidar_model.hpp).
+    if (config.map_fit.min_elevation_spread > 0.0 &&
+        LidarPlaneModel::elevation_spread(nb, T_sensor_world) < config.map_fit.min_elevation_spread) {
+      continue;
+    }
+    // A world direction; the scan's normals are in the sensor frame.
+    LidarPlaneModel::PlaneFit g = *f;
+    const Eigen::Matrix3d R = T_sensor_world.linear();
+    g.plane.normal = R * f->plane.normal;
+    g.e_mid = R * f->e_mid;
+    g.e_max = R * f->e_max;
+    out.scatter.noalias() += weight(p) * debiased_outer(g, config.map_fit);
+    ++out.map_planes;
+  }
+  return out;
+}
+
+}  // namespace afrlio::fusion

@@ -1,0 +1,81 @@
+#pragma once
+// The normal scatter of the geometric degeneracy test (fusion/degradation_detector.hpp): the
+// estimator's version of the simulator's truth H = (1/N) sum n_i n_i^T over every return
+// (sim/lidar_degradation.hpp), from the current scan.
+//
+// Each point's plane is fitted to its neighbours in the scan itself, so that the test describes
+// what the LiDAR sees now (entering a tunnel, the walls ahead are not mapped yet while the
+// structures behind still are; LidarPlaneModel::scan_normal_scatter). Two things made the
+// scan-only k = 5 scatter read ~0 along an open road whose only surfaces facing along it are far
+// walls (tunnel_gnss 9.5-13.2 s: the truth 0.022 > 0.01, a false switch to radar):
+//  - far walls: a VLP-16 samples them along its rings, 2 deg apart (1.7 m at 49 m): the five
+//    nearest scan points of a far point lie on ONE ring, a line, and no plane is found. A point
+//    at least far_range away whose five neighbours make no plane is fitted again to
+//    wide_neighbours scan points within wide_angle * range: enough to reach the rings above and
+//    below (a wall seen across three rings is a plane; a ring alone, or far ground along one
+//    ring, is still a line and still rejected).
+//  - weighting: the truth counts every return, the downsampled scan one point per 0.5 m voxel,
+//    so a far wall voxel (one or two returns) weighs as much as a near ground voxel (tens).
+//    With the wide fits alone the estimate read 2-3x the truth at a tunnel's entrance (late
+//    switch) and 10x on the open road. Each fitted normal is weighted by the number of raw
+//    returns in its voxel (weight_leaf), which is the truth's weighting.
+// The weighted scatter is faithful to what the LiDAR returns, the truth to what it would return
+// in clear air: approaching smoke, the walls hidden behind the smoke front count for the truth
+// only, and the weighted estimate read 0.001-0.009 where the truth said 0.018 (smoke scene 6-10 s).
+// The odometry therefore also keeps the unweighted five-neighbour scatter of the same fits
+// (scan_only, the test before) and calls a frame healthy if either says so
+// (OdometryConfig::degeneracy_keep_scan_only).
+// Optionally (use_map) a far point neither fit finds takes its plane from the LiDAR map at the
+// updated pose (the map holds far walls from many poses); off by default: on tunnel_gnss the
+// wide fit leaves nothing the map could fit.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "fusion/ieskf_config.hpp"
+#include "fusion/voxel_map.hpp"
+
+namespace afrlio::fusion {
+
+struct DegeneracyScatterConfig {
+  // Neighbourhoods within the scan (the threshold was calibrated on k = 5, fusion/odometry.hpp).
+  PointToPlaneConfig scan_fit;
+  double min_planarity = 0.1;  // l_mid / l_max of a neighbourhood (fusion/odometry_lidar_model.hpp)
+  // Points at least this far from the sensor whose scan neighbourhood is no plane are fitted
+  // again (wide, then the map); near ones are edges, poles or clutter, not sparse walls.
+  double far_range = 20.0;  // m
+  int wide_neighbours = 16;  // 0: no wide fit
+  double wide_angle = 0.06;  // rad (3.4 deg: past the next ring, 2 deg away, off-centre too)
+  // Weight each normal by the raw returns in its voxel of this size (0: every point weighs 1).
+  double weight_leaf = 0.5;  // m (the scan's downsampling leaf)
+  double max_weight = 1e9;   // a voxel weighs at most this many returns
+  double weight_exponent = 1.0;  // weight = returns^exponent
+  bool use_map = false;
+  PointToPlaneConfig map_fit;  // used with use_map (k, distances, elevation-spread test)
+  int stride = 3;  // every stride-th point is fitted (a ratio of sums: a subsample estimates it)
+};
+
+struct DegeneracyScatter {
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();  // sum w n n^T less the fit noise, sensor frame
+  // The same over the five-neighbour scan fits alone, unweighted (LidarPlaneModel::scan_normal_scatter).
+  Eigen::Matrix3d scan_only = Eigen::Matrix3d::Zero();
+  int tested = 0;       // points tested (every stride-th)
+  int scan_planes = 0;  // fitted to their five nearest scan points
+  int wide_planes = 0;  // far points fitted to the wider scan neighbourhood
+  int map_planes = 0;   // far points fitted within the map
+};
+
+// points_sensor: the downsampled scan in the sensor frame, also held by scan_map (sensor frame);
+// raw_sensor: the scan before downsampling (the weights; may be empty); lidar_map in the world
+// frame, with the sensor's pose T_world_sensor (only with use_map). keys is a buffer reused
+// across calls (no allocation once it has grown). Throws std::invalid_argument for a bad config.
+DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<const Eigen::Vector3d> points_sensor,
+                                            std::span<const Eigen::Vector3d> raw_sensor, const VoxelMap& lidar_map,
+                                            const Eigen::Isometry3d& T_world_sensor,
+                                            const DegeneracyScatterConfig& config,
+                                            std::vector<std::uint64_t>& keys);
+
+}  // namespace afrlio::fusion
