@@ -248,16 +248,16 @@ double Backend::statistic(const FixState& ref, const FixState& cur, bool fused_r
         .toDenseMatrix();
   };
   // The reference's own term: the raw fix's covariance, or for the graph's estimate its marginal
-  // covariance (ceres::Covariance, once per reference), never more than the fix's.
+  // covariance (ceres::Covariance, once per reference).
   Eigen::Matrix3d Sigma_ref = Sigma_p(ref);
   if (fused_reference && !ref.raw_reference && ref.keyframe >= 0) {
     if (!ref.Sigma_fused) {
       const auto C = graph_.translation_covariance(ref.keyframe);
       ref.Sigma_fused = C ? Eigen::Matrix3d(0.5 * (*C + C->transpose())) : Sigma_ref;
     }
-    // Keep the smaller of the two per axis: the fix bounds what the graph can know of it.
-    for (int i = 0; i < 3; ++i) {
-      if ((*ref.Sigma_fused)(i, i) < Sigma_ref(i, i)) Sigma_ref = *ref.Sigma_fused;
+    // The graph's covariance unless the fix's is the smaller on every axis.
+    if ((ref.Sigma_fused->diagonal().array() < Sigma_ref.diagonal().array()).any()) {
+      Sigma_ref = *ref.Sigma_fused;
     }
   }
   A.topLeftCorner<3, 3>() += Sigma_ref + Sigma_p(cur);

@@ -1,6 +1,7 @@
 #pragma once
 // Printing and checking helpers shared by the gate tests.
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "odometry_harness.hpp"
@@ -23,6 +24,17 @@ inline void print_summary(const char* scene, const std::vector<MethodResult>& re
                 end_drift(r.frames), 100.0 * end_drift(r.frames) / path_length(r.frames), radar,
                 static_cast<unsigned long long>(r.counters.switches));
   }
+}
+
+// Runs the scene with the given methods (default options otherwise) and prints the summary: the
+// set-up of every gate test.
+inline std::vector<MethodResult> run_gate_scene(const char* name, const Scene& scene,
+                                                std::vector<fusion::Method> methods) {
+  RunOptions o;
+  o.methods = std::move(methods);
+  auto out = run_scene(scene, o);
+  print_summary(name, out);
+  return out;
 }
 
 }  // namespace afrlio::odometry_test

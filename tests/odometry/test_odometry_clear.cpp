@@ -8,13 +8,8 @@ namespace afrlio::odometry_test {
 namespace {
 
 const std::vector<MethodResult>& results() {
-  static const std::vector<MethodResult> r = [] {
-    RunOptions o;
-    o.methods = {fusion::Method::kLio, fusion::Method::kAfrlio};
-    auto out = run_scene(clear_scene(), o);
-    print_summary("clear", out);
-    return out;
-  }();
+  static const std::vector<MethodResult> r =
+      run_gate_scene("clear", clear_scene(), {fusion::Method::kLio, fusion::Method::kAfrlio});
   return r;
 }
 

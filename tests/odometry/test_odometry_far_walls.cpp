@@ -12,13 +12,8 @@ namespace afrlio::odometry_test {
 namespace {
 
 const std::vector<MethodResult>& results() {
-  static const std::vector<MethodResult> r = [] {
-    RunOptions o;
-    o.methods = {fusion::Method::kLio, fusion::Method::kAfrlio};
-    auto out = run_scene(far_wall_scene(), o);
-    print_summary("far_wall", out);
-    return out;
-  }();
+  static const std::vector<MethodResult> r =
+      run_gate_scene("far_wall", far_wall_scene(), {fusion::Method::kLio, fusion::Method::kAfrlio});
   return r;
 }
 

@@ -9,13 +9,8 @@ namespace afrlio::odometry_test {
 namespace {
 
 const std::vector<MethodResult>& results() {
-  static const std::vector<MethodResult> r = [] {
-    RunOptions o;
-    o.methods = {fusion::Method::kLio, fusion::Method::kRio, fusion::Method::kAfrlio};
-    auto out = run_scene(smoke_scene(), o);
-    print_summary("smoke", out);
-    return out;
-  }();
+  static const std::vector<MethodResult> r =
+      run_gate_scene("smoke", smoke_scene(), {fusion::Method::kLio, fusion::Method::kRio, fusion::Method::kAfrlio});
   return r;
 }
 

@@ -9,13 +9,8 @@ namespace afrlio::odometry_test {
 namespace {
 
 const std::vector<MethodResult>& results() {
-  static const std::vector<MethodResult> r = [] {
-    RunOptions o;
-    o.methods = {fusion::Method::kLio, fusion::Method::kAfrlio};
-    auto out = run_scene(tunnel_scene(), o);
-    print_summary("tunnel", out);
-    return out;
-  }();
+  static const std::vector<MethodResult> r =
+      run_gate_scene("tunnel", tunnel_scene(), {fusion::Method::kLio, fusion::Method::kAfrlio});
   return r;
 }
 
