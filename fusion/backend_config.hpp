@@ -51,6 +51,15 @@ struct KeyframeConfig {
 struct GraphConfig {
   int window = 40;         // free keyframes (40 m at the default spacing)
   int max_iterations = 5;  // Levenberg-Marquardt iterations per update (warm-started)
+  // The keyframe before the window: held constant (false) or given the marginal prior of the
+  // keyframes dropped before it (true, fusion/pose_graph.hpp). Held constant, the window cannot
+  // be pulled back after an outage by more than its between-factors flex (tunnel_gnss: the 1.5 m
+  // along-track drift of the tunnel stays for the 200 m after it). Marginalised, it can, but the
+  // fixes' own errors then reach the trajectory too; measured with `afrlio run --gps adaptive`
+  // (APE, constant anchor -> marginalised): tunnel_gnss 0.72 -> 0.81 m, highway_tunnel 1.70 ->
+  // 1.21 m, campus_static 0.12 -> 0.49 m (its NLOS-biased fixes), constant policy on tunnel_gnss
+  // 1.41 -> 11.4 m. Off by default until the gate copes with biased fixes that pass the test.
+  bool marginalise_anchor = false;
 };
 
 // Odometry-to-ENU alignment (yaw + translation, 4 DoF: gravity fixes roll and pitch) from the

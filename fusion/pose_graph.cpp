@@ -14,6 +14,8 @@
 #include "fusion/factors/alignment_prior_factor.hpp"
 #include "fusion/factors/between_factor.hpp"
 #include "fusion/factors/gps_enu_factor.hpp"
+#include "fusion/factors/pose_prior_factor.hpp"
+#include "fusion/pose_graph_frames.hpp"
 
 namespace afrlio::fusion {
 
@@ -74,6 +76,17 @@ struct PoseGraph::Impl {
   // A deque keeps element addresses stable: Ceres holds pointers into the blocks.
   std::deque<PoseBlock> blocks;
   std::deque<std::vector<GpsRecord>> gps;  // per keyframe, while it is in the problem
+  // Per keyframe k > 0: the measured increment from k - 1 and its covariance (the anchor's chain).
+  struct Increment {
+    Eigen::Isometry3d T_prev_cur = Eigen::Isometry3d::Identity();
+    Matrix6d Sigma = Matrix6d::Zero();
+  };
+  std::deque<Increment> increments;
+  // The anchor (keyframe first_free - 1): its prior's mean and covariance (the gauge keyframe 0
+  // with zero covariance, held constant instead of carrying a prior).
+  ceres::ResidualBlockId anchor_prior = nullptr;
+  Eigen::Isometry3d anchor_mean = Eigen::Isometry3d::Identity();
+  Matrix6d anchor_sigma = Matrix6d::Zero();
   // The alignment [psi, t_x, t_y, t_z] and the fixes of keyframes that left the problem.
   bool has_alignment = false;
   double alignment[4] = {0.0, 0.0, 0.0, 0.0};
@@ -105,13 +118,81 @@ struct PoseGraph::Impl {
                                              nullptr, alignment);
   }
 
-  // Slide the window: keep `window` free keyframes, one constant keyframe before them.
+  // The anchor's recursion when the window slides by one: the old anchor a = k - 1 leaves, and
+  // what it carried (its prior N(T_a, Sigma_a), its own GPS fixes, the between-factor to k) is
+  // marginalised into a prior on k, an extended Kalman filter step along the chain of dropped
+  // keyframes (right perturbations xi = [dtheta; dp], the alignment taken as known):
+  //   update    r_i = R_z(psi) (R_a p_i + t_a) + t - z_i,  H_i = R_z(psi) R_a [-[p_i]x, I],
+  //             Lambda = Sigma_a^-1 + sum_i H_i^T W_i H_i,  xi = -Lambda^-1 sum_i H_i^T W_i r_i,
+  //             T_a+ = T_a Exp(xi),  Sigma_a+ = Lambda^-1;
+  //   predict   T_k = T_a+ T_ak (the measured increment),
+  //             Sigma_k = Ad(T_ak^-1) Sigma_a+ Ad(T_ak^-1)^T + Sigma_ak (compose_increment_covariance).
+  // The prior's mean is the chain's own estimate, not the window's current one, so the fixes still
+  // in the window are not counted twice. Keyframe k then carries N(T_k, Sigma_k) instead of being
+  // held constant: after a long outage the window is as uncertain as the odometry made it and the
+  // fixes after it pull the whole window back. (The old anchor's fixes also go into the folded
+  // alignment factor: counted once for the alignment and once for the chain, a small
+  // overconfidence next to the hundreds of fixes the alignment holds.)
+  void promote_anchor(int k) {
+    const auto a = static_cast<std::size_t>(k - 1);
+    PoseBlock& b = blocks[static_cast<std::size_t>(k)];
+    Eigen::Isometry3d T_a = anchor_mean;
+    Matrix6d Sigma_a = anchor_sigma;
+    if (a > 0 && has_alignment && !gps[a].empty()) {
+      const Eigen::Matrix3d R_enu_world =
+          Eigen::AngleAxisd(alignment[0], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const Eigen::Vector3d t_enu_world(alignment[1], alignment[2], alignment[3]);
+      Matrix6d information = Sigma_a.inverse();
+      Eigen::Matrix<double, 6, 1> gradient = Eigen::Matrix<double, 6, 1>::Zero();
+      for (const GpsRecord& g : gps[a]) {
+        const Eigen::Vector3d r = R_enu_world * (T_a * g.p_k_point) + t_enu_world - g.p_enu;
+        Eigen::Matrix<double, 3, 6> H;
+        H.leftCols<3>() = -R_enu_world * T_a.linear() * skew(g.p_k_point);
+        H.rightCols<3>() = R_enu_world * T_a.linear();
+        const Eigen::Vector3d w(g.w_h, g.w_h, g.w_v);
+        information += H.transpose() * w.asDiagonal() * H;
+        gradient += H.transpose() * w.asDiagonal() * r;
+      }
+      const Eigen::LDLT<Matrix6d> ldlt(0.5 * (information + information.transpose()));
+      const Eigen::Matrix<double, 6, 1> xi = -ldlt.solve(gradient);
+      Sigma_a = ldlt.solve(Matrix6d::Identity());
+      Sigma_a = 0.5 * (Sigma_a + Sigma_a.transpose()).eval();
+      Eigen::Isometry3d T_update = Eigen::Isometry3d::Identity();
+      const double angle = xi.head<3>().norm();
+      if (angle > 0.0) {
+        T_update.linear() = Eigen::AngleAxisd(angle, xi.head<3>() / angle).toRotationMatrix();
+      }
+      T_update.translation() = xi.tail<3>();
+      T_a = T_a * T_update;
+    }
+    const Increment& inc = increments[static_cast<std::size_t>(k)];
+    anchor_mean = T_a * inc.T_prev_cur;
+    anchor_sigma = compose_increment_covariance(Sigma_a, inc.T_prev_cur, inc.Sigma);
+    if (anchor_prior) problem->RemoveResidualBlock(anchor_prior);
+    anchor_prior = problem->AddResidualBlock(
+        factors::PosePriorFactor::Create(Eigen::Quaterniond(anchor_mean.linear()),
+                                         anchor_mean.translation(),
+                                         sqrt_information(anchor_sigma, "PoseGraph anchor prior")),
+        nullptr, b.q, b.t);
+  }
+
+  static Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+    Eigen::Matrix3d S;
+    S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+    return S;
+  }
+
+  // Slide the window: keep `window` free keyframes and the anchor before them, held constant or
+  // carrying what the dropped keyframes said through its prior (promote_anchor).
   void slide() {
     const int n = static_cast<int>(blocks.size());
     while (n - first_free > config.window) {
-      PoseBlock& b = blocks[static_cast<std::size_t>(first_free)];
-      problem->SetParameterBlockConstant(b.q);
-      problem->SetParameterBlockConstant(b.t);
+      if (config.marginalise_anchor) {
+        promote_anchor(first_free);
+      } else {
+        problem->SetParameterBlockConstant(blocks[static_cast<std::size_t>(first_free)].q);
+        problem->SetParameterBlockConstant(blocks[static_cast<std::size_t>(first_free)].t);
+      }
       ++first_free;
     }
     bool folded_any = false;
@@ -151,7 +232,9 @@ int PoseGraph::add_first_keyframe(const Eigen::Isometry3d& T_world_body) {
   }
   PoseBlock& b = impl_->blocks.emplace_back();
   impl_->gps.emplace_back();
+  impl_->increments.emplace_back();
   b.set(T_world_body);
+  impl_->anchor_mean = b.get();
   impl_->add_blocks(b);
   // The gauge: the first pose is the origin of the graph's world frame.
   impl_->problem->SetParameterBlockConstant(b.q);
@@ -172,6 +255,7 @@ int PoseGraph::add_keyframe(const Eigen::Isometry3d& T_world_body_initial,
   PoseBlock& prev = impl_->blocks.back();
   PoseBlock& cur = impl_->blocks.emplace_back();
   impl_->gps.emplace_back();
+  impl_->increments.push_back({T_prev_cur, 0.5 * (Sigma_prev_cur + Sigma_prev_cur.transpose())});
   cur.set(T_world_body_initial);
   impl_->add_blocks(cur);
   impl_->problem->AddResidualBlock(

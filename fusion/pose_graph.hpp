@@ -13,12 +13,15 @@
 // alignment (fusion/factors/gps_enu_factor.hpp), equation (9):
 //   argmin_x  sum |r(z_RLIO, x)|^2_Sigma^-1 + sum rho_k |r(z_GPS, x)|^2_Sigma^-1.
 //
-// Bounded cost per update: the newest `window` keyframes are free, the keyframe just before them
-// is held constant (the past enters through it: conditioning on the old estimate, an
-// approximation of marginalisation that forgets the old keyframes' uncertainty), older keyframes
-// and their between-factors leave the Ceres problem; their GPS factors stay, exactly, as one factor
-// on the alignment (fusion/alignment_statistics.hpp). The first keyframe fixes the gauge. Each optimize()
-// runs at most `max_iterations` Levenberg-Marquardt iterations from the previous solution.
+// Bounded cost per update: the newest `window` keyframes are free; the keyframe just before them,
+// the anchor, is held constant (conditioning on the old estimate, the default) or, with
+// GraphConfig::marginalise_anchor, carries what the dropped keyframes said as a Gaussian prior on
+// its pose (an extended Kalman filter along the chain of dropped keyframes: pose_graph.cpp's
+// promote_anchor), so that after a long outage the window is as uncertain as the odometry made it
+// and the fixes after it can pull it back. Older keyframes and their between-factors leave the
+// Ceres problem; their GPS factors stay, exactly, as one factor on the alignment
+// (fusion/alignment_statistics.hpp). The first keyframe fixes the gauge. Each optimize() runs at
+// most `max_iterations` Levenberg-Marquardt iterations from the previous solution.
 #include <memory>
 #include <optional>
 #include <vector>

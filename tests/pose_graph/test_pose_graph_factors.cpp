@@ -13,6 +13,7 @@
 #include "fusion/alignment_statistics.hpp"
 #include "fusion/factors/alignment_prior_factor.hpp"
 #include "fusion/factors/gps_enu_factor.hpp"
+#include "fusion/factors/pose_prior_factor.hpp"
 #include "fusion/pose_graph.hpp"
 #include "sensors/rng.hpp"
 
@@ -332,6 +333,72 @@ TEST(PoseGraph, WeightScalesThePullOfAFix) {
   // Odometry variance 20 * 0.01 = 0.2 m^2 at the end, fix 0.01 m^2: pull 0.2/0.21 of 2 m.
   EXPECT_NEAR(full, 2.0 * 0.2 / 0.21, 0.02);
   EXPECT_NEAR(tenth, 2.0 * 0.2 / (0.2 + 0.1), 0.03);
+}
+
+TEST(PosePriorFactor, JacobiansAndResidualAreTheWeightedRightPerturbation) {
+  sensors::Rng rng(13);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::Isometry3d T_mean = random_pose(rng, 5.0), T = random_pose(rng, 5.0);
+    const Matrix6d U = sqrt_information(random_spd6(rng), "test covariance");
+    std::unique_ptr<ceres::CostFunction> f(factors::PosePriorFactor::Create(
+        Eigen::Quaterniond(T_mean.linear()), T_mean.translation(), U));
+    check_jacobians(*f, {quat_block(T), trans_block(T)});
+  }
+  const Eigen::Isometry3d T_mean = random_pose(rng, 5.0);
+  const Matrix6d U = sqrt_information(random_spd6(rng), "test covariance");
+  std::unique_ptr<ceres::CostFunction> f(factors::PosePriorFactor::Create(
+      Eigen::Quaterniond(T_mean.linear()), T_mean.translation(), U));
+  std::vector<Block> at_mean = {quat_block(T_mean), trans_block(T_mean)};
+  EXPECT_LT(evaluate(*f, at_mean, nullptr).norm(), 1e-12);
+  Eigen::Matrix<double, 6, 1> xi;
+  xi << -1e-4, 3e-4, 2e-4, 0.02, 0.01, -0.03;
+  Eigen::Isometry3d T = T_mean;
+  T.linear() = T_mean.linear() * exp_so3(xi.head<3>());
+  T.translation() = T_mean.translation() + T_mean.linear() * xi.tail<3>();
+  std::vector<Block> perturbed = {quat_block(T), trans_block(T)};
+  const Vec expected = U * xi;
+  EXPECT_LT((evaluate(*f, perturbed, nullptr) - expected).norm(), 1e-6 * (1.0 + expected.norm()));
+}
+
+// An outage with drifting odometry (0.5% too long a step, honest covariance for it), then exact
+// fixes: with the anchor held constant the window cannot come back; with the marginalised anchor
+// (GraphConfig::marginalise_anchor) it does, and before the outage both follow the fixes alike.
+TEST(PoseGraph, MarginalisedAnchorLetsTheFixesPullTheWindowBackAfterAnOutage) {
+  auto error_after = [](bool marginalise, int fixes_after) {
+    GraphConfig gc;
+    gc.window = 20;
+    gc.max_iterations = 10;
+    gc.marginalise_anchor = marginalise;
+    PoseGraph graph(gc);
+    graph.add_first_keyframe(Eigen::Isometry3d::Identity());
+    graph.set_alignment(Eigen::Isometry3d::Identity());
+    // 2 cm per 1 m step (0.35 m over the outage) and almost no rotation noise.
+    const Matrix6d Sigma =
+        Eigen::Matrix<double, 6, 1>(1e-8, 1e-8, 1e-8, 4e-4, 4e-4, 4e-4).asDiagonal();
+    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+    step.translation() = Eigen::Vector3d(1.005, 0.0, 0.0);  // measured; the truth moves 1 m
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    const int before = 60, outage = 300;
+    for (int k = 1; k <= before + outage + fixes_after; ++k) {
+      T = graph.pose(k - 1) * step;
+      graph.add_keyframe(T, step, Sigma);
+      const bool fix = k <= before || k > before + outage;
+      if (fix) {
+        graph.add_gps_factor(k, Eigen::Vector3d::Zero(), Eigen::Vector3d(double(k), 0.0, 0.0), 0.5,
+                             0.5, 1.0);
+      }
+      graph.optimize();
+    }
+    return std::abs(graph.pose(graph.size() - 1).translation().x() - double(graph.size() - 1));
+  };
+  const double exit_m = error_after(true, 0), exit_c = error_after(false, 0);
+  const double after_m = error_after(true, 60), after_c = error_after(false, 60);
+  std::printf("[anchor] error at the exit %.3f / %.3f m, 60 fixes later %.3f / %.3f m "
+              "(marginalised / constant)\n", exit_m, exit_c, after_m, after_c);
+  EXPECT_NEAR(exit_m, exit_c, 0.05);  // both carry the 1.5 m drift through the outage
+  EXPECT_GT(exit_m, 1.2);
+  EXPECT_GT(after_c, 0.5 * exit_c);  // held constant: most of it still there 60 fixes later
+  EXPECT_LT(after_m, 0.4);           // marginalised: back near the fixes (the 0.5% keeps on)
 }
 
 TEST(PoseGraph, SlidingWindowKeepsTheNewestKeyframesFree) {
