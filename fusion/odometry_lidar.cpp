@@ -214,8 +214,12 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
 
   // Map: lio/lrio insert every scan at the updated pose. afrlio inserts scans that are not
   // smoke-like (enough voxels, few near returns, features and map matches; a featureless
-  // geometry is fine) at the updated or shadow pose, so the LiDAR submap follows the robot in
-  // radar mode too.
+  // geometry is fine), so the LiDAR submap follows the robot in radar mode too: in LiDAR mode at
+  // the updated pose (or the shadow pose of a frame judged degraded), in radar mode at the
+  // filter's radar-inertial pose. The shadow pose of a degenerate scene drifts where the LiDAR
+  // cannot see: on tunnel_gnss (GPS off) it tilted the submap, the switch back to LiDAR then
+  // pitched the filter by 6 mrad and the height drifted 1.3 m over the 200 m after the tunnel;
+  // at the filter's pose the pitch stays within 2.6 mrad and the APE is 0.66 m instead of 0.76.
   const DegradationConfig& dc = config.degradation;
   const bool smoke_like = static_cast<int>(evidence.points) < dc.min_points ||
                           evidence.near_ratio > dc.max_near_ratio ||
@@ -223,7 +227,8 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
                           evidence.match_ratio < dc.min_match_ratio;
   if (scan_ds.empty()) return;
   if (!map_ready || !afrlio || !smoke_like) {
-    insert_lidar(commit || !trial ? filter->state() : trial->state());
+    const bool radar_mode = afrlio && mode == Mode::kRadar;
+    insert_lidar(commit || !trial || radar_mode ? filter->state() : trial->state());
   }
 }
 
