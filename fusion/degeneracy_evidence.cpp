@@ -25,46 +25,29 @@ void check_neighbours(int k, const char* which) {
   }
 }
 
-// 21 bits per axis (+-2^20 leaves: +-524 km at 0.5 m).
-std::uint64_t voxel_key(const Eigen::Vector3d& p, double inv_leaf) {
-  constexpr std::int64_t kOffset = std::int64_t{1} << 20, kMask = (std::int64_t{1} << 21) - 1;
-  const auto axis = [&](double v) {
-    const double c = std::clamp(std::floor(v * inv_leaf), -double(kOffset), double(kOffset - 1));
-    return static_cast<std::uint64_t>((static_cast<std::int64_t>(c) + kOffset) & kMask);
-  };
-  return (axis(p.x()) << 42) | (axis(p.y()) << 21) | axis(p.z());
-}
-
 }  // namespace
 
 DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<const Eigen::Vector3d> points_sensor,
-                                            std::span<const Eigen::Vector3d> raw_sensor, const VoxelMap& lidar_map,
+                                            std::span<const double> returns, const VoxelMap& lidar_map,
                                             const Eigen::Isometry3d& T_world_sensor,
-                                            const DegeneracyScatterConfig& config,
-                                            std::vector<std::uint64_t>& keys) {
+                                            const DegeneracyScatterConfig& config) {
   check_neighbours(config.scan_fit.neighbours, "scan_fit.neighbours");
   if (config.wide_neighbours != 0) check_neighbours(config.wide_neighbours, "wide_neighbours");
   if (config.use_map) check_neighbours(config.map_fit.neighbours, "map_fit.neighbours");
-  if (!(config.far_range >= 0.0) || !(config.wide_angle >= 0.0) || !(config.weight_leaf >= 0.0) ||
-      !(config.max_weight >= 1.0) || !(config.weight_exponent >= 0.0)) {
+  if (!(config.far_range >= 0.0) || !(config.wide_angle >= 0.0) || !(config.max_weight >= 1.0) ||
+      !(config.weight_exponent >= 0.0)) {
     throw std::invalid_argument(
-        "degeneracy_normal_scatter: far_range, wide_angle, weight_leaf and weight_exponent must be >= 0 and "
-        "max_weight >= 1.");
+        "degeneracy_normal_scatter: far_range, wide_angle and weight_exponent must be >= 0 and max_weight >= 1.");
+  }
+  if (!returns.empty() && returns.size() != points_sensor.size()) {
+    throw std::invalid_argument("degeneracy_normal_scatter: returns has " + std::to_string(returns.size()) +
+                                " entries for " + std::to_string(points_sensor.size()) + " points.");
   }
   DegeneracyScatter out;
 
-  // Raw returns per voxel: sorted keys, counted by equal_range.
-  const bool weighted = config.weight_leaf > 0.0 && !raw_sensor.empty();
-  const double inv_leaf = weighted ? 1.0 / config.weight_leaf : 0.0;
-  keys.clear();
-  if (weighted) {
-    for (const Eigen::Vector3d& p : raw_sensor) keys.push_back(voxel_key(p, inv_leaf));
-    std::sort(keys.begin(), keys.end());
-  }
-  const auto weight = [&](const Eigen::Vector3d& p) {
-    if (!weighted) return 1.0;
-    const auto [lo, hi] = std::equal_range(keys.begin(), keys.end(), voxel_key(p, inv_leaf));
-    const double n = std::clamp(static_cast<double>(hi - lo), 1.0, config.max_weight);
+  const auto weight = [&](std::size_t i) {
+    if (returns.empty()) return 1.0;
+    const double n = std::clamp(returns[i], 1.0, config.max_weight);
     return config.weight_exponent == 1.0 ? n : std::pow(n, config.weight_exponent);
   };
 
@@ -80,7 +63,7 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
     scan_map.knn(p, config.scan_fit.neighbours, config.scan_fit.max_neighbour_distance, nb);
     if (const auto f = LidarPlaneModel::fit(nb, config.scan_fit, config.min_planarity)) {
       const Eigen::Matrix3d nn = debiased_outer(*f, config.scan_fit);
-      out.scatter.noalias() += weight(p) * nn;
+      out.scatter.noalias() += weight(i) * nn;
       out.scan_only.noalias() += nn;
       ++out.scan_planes;
       continue;
@@ -90,7 +73,7 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
       wide.max_neighbour_distance = std::max(config.scan_fit.max_neighbour_distance, config.wide_angle * p.norm());
       scan_map.knn(p, wide.neighbours, wide.max_neighbour_distance, nb);
       if (const auto f = LidarPlaneModel::fit(nb, wide, config.min_planarity)) {
-        out.scatter.noalias() += weight(p) * debiased_outer(*f, wide);
+        out.scatter.noalias() += weight(i) * debiased_outer(*f, wide);
         ++out.wide_planes;
         continue;
       }
@@ -111,7 +94,7 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
     g.plane.normal = R * f->plane.normal;
     g.e_mid = R * f->e_mid;
     g.e_max = R * f->e_max;
-    out.scatter.noalias() += weight(p) * debiased_outer(g, config.map_fit);
+    out.scatter.noalias() += weight(i) * debiased_outer(g, config.map_fit);
     ++out.map_planes;
   }
   return out;

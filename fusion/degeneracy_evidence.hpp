@@ -18,7 +18,7 @@
 //    so a far wall voxel (one or two returns) weighs as much as a near ground voxel (tens).
 //    With the wide fits alone the estimate read 2-3x the truth at a tunnel's entrance (late
 //    switch) and 10x on the open road. Each fitted normal is weighted by the number of raw
-//    returns in its voxel (weight_leaf), which is the truth's weighting.
+//    returns in its voxel (the downsampler counts them), which is the truth's weighting.
 // The weighted scatter is faithful to what the LiDAR returns, the truth to what it would return
 // in clear air: approaching smoke, the walls hidden behind the smoke front count for the truth
 // only, and the weighted estimate read 0.001-0.009 where the truth said 0.018 (smoke scene 6-10 s).
@@ -28,7 +28,6 @@
 // Optionally (use_map) a far point neither fit finds takes its plane from the LiDAR map at the
 // updated pose (the map holds far walls from many poses); off by default: on tunnel_gnss the
 // wide fit leaves nothing the map could fit.
-#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -49,8 +48,6 @@ struct DegeneracyScatterConfig {
   double far_range = 20.0;  // m
   int wide_neighbours = 16;  // 0: no wide fit
   double wide_angle = 0.06;  // rad (3.4 deg: past the next ring, 2 deg away, off-centre too)
-  // Weight each normal by the raw returns in its voxel of this size (0: every point weighs 1).
-  double weight_leaf = 0.5;  // m (the scan's downsampling leaf)
   double max_weight = 1e9;   // a voxel weighs at most this many returns
   double weight_exponent = 1.0;  // weight = returns^exponent
   bool use_map = false;
@@ -69,13 +66,13 @@ struct DegeneracyScatter {
 };
 
 // points_sensor: the downsampled scan in the sensor frame, also held by scan_map (sensor frame);
-// raw_sensor: the scan before downsampling (the weights; may be empty); lidar_map in the world
-// frame, with the sensor's pose T_world_sensor (only with use_map). keys is a buffer reused
-// across calls (no allocation once it has grown). Throws std::invalid_argument for a bad config.
+// returns: per point of points_sensor, the raw returns in its scan voxel (the weights, e.g.
+// VoxelDownsampler::count_at; empty: every point weighs 1); lidar_map in the world frame, with
+// the sensor's pose T_world_sensor (only with use_map). Throws std::invalid_argument for a bad
+// config or a returns span of another size.
 DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<const Eigen::Vector3d> points_sensor,
-                                            std::span<const Eigen::Vector3d> raw_sensor, const VoxelMap& lidar_map,
+                                            std::span<const double> returns, const VoxelMap& lidar_map,
                                             const Eigen::Isometry3d& T_world_sensor,
-                                            const DegeneracyScatterConfig& config,
-                                            std::vector<std::uint64_t>& keys);
+                                            const DegeneracyScatterConfig& config);
 
 }  // namespace afrlio::fusion

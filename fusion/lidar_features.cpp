@@ -52,10 +52,8 @@ void classify_segment(const std::vector<int>& idx, const std::vector<Eigen::Vect
     out.smoothness[k] = static_cast<float>(s);
     if (s > c.edge_threshold) {
       out.type[k] = FeatureType::kEdge;
-      out.edge_indices.push_back(k);
     } else if (s < c.planar_threshold) {
       out.type[k] = FeatureType::kPlanar;
-      out.planar_indices.push_back(k);
     }
   }
 }
@@ -77,24 +75,37 @@ void validate(const LidarFeatureConfig& c) {
 
 LidarFeatures extract_features(std::span<const sensors::LidarPoint> points,
                                const LidarFeatureConfig& c) {
-  validate(c);
   LidarFeatures out;
+  FeatureScratch scratch;
+  extract_features(points, c, out, scratch);
+  return out;
+}
+
+void extract_features(std::span<const sensors::LidarPoint> points, const LidarFeatureConfig& c,
+                      LidarFeatures& out, FeatureScratch& scratch) {
+  validate(c);
   out.n_points = points.size();
+  out.n_valid = 0;
   out.type.assign(points.size(), FeatureType::kNone);
   out.smoothness.assign(points.size(), -1.0f);
-  if (points.empty()) return out;
+  out.edge_indices.clear();
+  out.planar_indices.clear();
+  if (points.empty()) return;
 
   // Rings keep the firing order.
   int max_ring = 0;
   for (const auto& p : points) max_ring = std::max<int>(max_ring, p.ring);
-  std::vector<std::vector<int>> rings(max_ring + 1);
+  std::vector<std::vector<int>>& rings = scratch.rings;
+  if (rings.size() < static_cast<std::size_t>(max_ring) + 1) rings.resize(static_cast<std::size_t>(max_ring) + 1);
+  for (std::vector<int>& ring : rings) ring.clear();
   for (std::size_t i = 0; i < points.size(); ++i) rings[points[i].ring].push_back(static_cast<int>(i));
 
   // Azimuth step test without atan2: the angle between consecutive horizontal directions is at
   // most max_gap when their normalised dot product is at least cos(max_gap).
   const double cos_gap = std::cos(std::min(c.max_azimuth_gap_deg * kDegToRad, M_PI));
-  std::vector<int> seg_idx;
-  std::vector<Eigen::Vector3d> seg_x, prefix;
+  std::vector<int>& seg_idx = scratch.segment_indices;
+  std::vector<Eigen::Vector3d>& seg_x = scratch.segment_points;
+  std::vector<Eigen::Vector3d>& prefix = scratch.prefix;
   for (const std::vector<int>& ring : rings) {
     seg_idx.clear();
     seg_x.clear();
@@ -123,9 +134,11 @@ LidarFeatures extract_features(std::span<const sensors::LidarPoint> points,
     }
     classify_segment(seg_idx, seg_x, prefix, c, out);
   }
-  std::sort(out.edge_indices.begin(), out.edge_indices.end());
-  std::sort(out.planar_indices.begin(), out.planar_indices.end());
-  return out;
+  // Each point is classified once, so one pass in index order lists them sorted.
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (out.type[k] == FeatureType::kEdge) out.edge_indices.push_back(static_cast<int>(k));
+    if (out.type[k] == FeatureType::kPlanar) out.planar_indices.push_back(static_cast<int>(k));
+  }
 }
 
 }  // namespace afrlio::fusion

@@ -10,6 +10,8 @@
 #include <span>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "fusion/preprocess_config.hpp"
 #include "sensors/measurements.hpp"
 
@@ -33,6 +35,17 @@ struct LidarFeatures {
 // Throws std::invalid_argument on a bad config.
 LidarFeatures extract_features(std::span<const sensors::LidarPoint> points,
                                const LidarFeatureConfig& config);
+
+// What extract_features() works in, kept from scan to scan by a caller that runs it per frame.
+struct FeatureScratch {
+  std::vector<std::vector<int>> rings;  // point indices per ring, firing order
+  std::vector<int> segment_indices;
+  std::vector<Eigen::Vector3d> segment_points, prefix;
+};
+
+// The same into `out` (overwritten) with reused buffers: no allocation once they have grown.
+void extract_features(std::span<const sensors::LidarPoint> points, const LidarFeatureConfig& config,
+                      LidarFeatures& out, FeatureScratch& scratch);
 
 void validate(const LidarFeatureConfig& config);
 

@@ -57,7 +57,7 @@ Odometry::Impl::Impl(const OdometryConfig& c, const Extrinsics& e)
         return m;
       }()),
       radar_map(c.radar_map),
-      scan_map(VoxelMapConfig{c.lidar_input.scan_leaf_size, 2, 1e6, 1e6, false}),
+      scan_map(VoxelMapConfig{c.lidar_input.scan_leaf_size, 4, 1e6, 1e6, false}),
       lidar_model(lidar_map, c.point_to_plane, c.lidar_min_planarity, c.degeneracy_min_planarity,
                   c.lidar_plane_uncertainty),
       radar_model(radar_map, c.radar_match),

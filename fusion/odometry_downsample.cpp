@@ -22,8 +22,12 @@ void NearestToCentroidDownsampler::apply(std::span<const Eigen::Vector3d> in, st
   for (std::size_t i = 0; i < in.size(); ++i) {
     const auto c = VoxelKey::coords(in[i], inv_leaf_);
     if (!c) continue;
-    const auto [slot, inserted] = index_.insert(VoxelKey::pack(*c), static_cast<std::uint32_t>(voxels_.size()));
-    if (inserted) voxels_.emplace_back();
+    const std::uint64_t key = VoxelKey::pack(*c);
+    const auto [slot, inserted] = index_.insert(key, static_cast<std::uint32_t>(voxels_.size()));
+    if (inserted) {
+      voxels_.emplace_back();
+      voxels_.back().key = key;
+    }
     Voxel& v = voxels_[*slot];
     v.sum += in[i];
     ++v.count;
@@ -42,6 +46,15 @@ void NearestToCentroidDownsampler::apply(std::span<const Eigen::Vector3d> in, st
   out.clear();
   out.reserve(voxels_.size());
   for (const Voxel& v : voxels_) out.push_back(in[static_cast<std::size_t>(v.best)]);
+}
+
+std::size_t NearestToCentroidDownsampler::count_at(const Eigen::Vector3d& p, std::size_t hint) const {
+  const auto leaf = VoxelKey::coords(p, inv_leaf_);
+  if (!leaf) return 0;
+  const std::uint64_t key = VoxelKey::pack(*leaf);
+  if (hint < voxels_.size() && voxels_[hint].key == key) return static_cast<std::size_t>(voxels_[hint].count);
+  const std::uint32_t* slot = index_.find(key);
+  return slot == nullptr ? 0 : static_cast<std::size_t>(voxels_[*slot].count);
 }
 
 }  // namespace afrlio::fusion

@@ -20,6 +20,10 @@ class NearestToCentroidDownsampler {
   explicit NearestToCentroidDownsampler(double leaf_size);
   // Non-finite points are dropped; `out` is overwritten, in order of the voxels' first point.
   void apply(std::span<const Eigen::Vector3d> in, std::vector<Eigen::Vector3d>& out);
+  // How many points of the last apply() fell in the leaf that holds p (0 if none); the leaf of
+  // output point `hint` (p's own, for an output point) is tried before the hash table.
+  std::size_t count_at(const Eigen::Vector3d& p, std::size_t hint = kNoHint) const;
+  static constexpr std::size_t kNoHint = ~std::size_t{0};
 
  private:
   struct Voxel {
@@ -27,6 +31,7 @@ class NearestToCentroidDownsampler {
     int count = 0;
     int best = -1;
     double best_d2 = 0.0;
+    std::uint64_t key = 0;
   };
   double inv_leaf_;
   FlatHashMap<std::uint32_t> index_;

@@ -91,7 +91,10 @@ struct Odometry::Impl {
   // Maps and models.
   VoxelMap lidar_map;
   VoxelMap radar_map;
-  VoxelMap scan_map;  // the current downsampled scan, sensor frame (degeneracy test)
+  // The current downsampled scan, sensor frame (degeneracy test), in 2 m cells: the kNN is exact
+  // whatever the cell, and its 3-6 m searches for far walls visit about a quarter as many cells
+  // as in 1 m cells (clear scene: 8% fewer instructions per frame in all, same neighbours).
+  VoxelMap scan_map;
   LidarPlaneModel lidar_model;
   RadarSubmapModel radar_model;
   DopplerVelocityModel doppler;
@@ -121,7 +124,9 @@ struct Odometry::Impl {
   std::vector<int> gated_index;
   std::vector<sensors::LidarPoint> deskewed, kept;
   std::vector<Eigen::Vector3d> xyz, scan_ds, world_points;
-  std::vector<std::uint64_t> degeneracy_keys;  // fusion/degeneracy_evidence.hpp's buffer
+  LidarFeatures features;  // of the latest scan (only its ratio is used)
+  FeatureScratch feature_scratch;
+  std::vector<double> degeneracy_returns;  // raw returns per scan_ds point (the degeneracy weights)
   sensors::RadarScan radar_clean;
   std::vector<int> radar_index;
   std::vector<Eigen::Vector3d> radar_static;

@@ -132,7 +132,7 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
 
   remove_dynamic(have_trajectory ? &trajectory : nullptr, gated.t_end, report);
 
-  const LidarFeatures features = extract_features(kept, config.features);
+  extract_features(kept, config.features, features, feature_scratch);
   report.feature_ratio = features.feature_ratio();
 
   xyz.resize(kept.size());
@@ -172,7 +172,6 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
       degeneracy.far_range = config.degeneracy_far_range;
       degeneracy.wide_neighbours = config.degeneracy_wide_neighbours;
       degeneracy.wide_angle = config.degeneracy_wide_angle;
-      degeneracy.weight_leaf = config.degeneracy_weight_by_returns ? config.lidar_input.scan_leaf_size : 0.0;
       degeneracy.use_map = config.degeneracy_map_assist;
       degeneracy.map_fit = config.point_to_plane;
       degeneracy.stride = config.degeneracy_stride;
@@ -180,8 +179,18 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
       Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
       T_world_body.linear() = x.R_world_body;
       T_world_body.translation() = x.p_world_body;
-      const DegeneracyScatter d = degeneracy_normal_scatter(
-          scan_map, scan_ds, xyz, lidar_map, T_world_body * extrinsics.T_body_lidar, degeneracy, degeneracy_keys);
+      // The raw returns of each scan voxel, as the downsampler counted them.
+      degeneracy_returns.clear();
+      if (config.degeneracy_weight_by_returns) {
+        for (std::size_t i = 0; i < scan_ds.size(); ++i) {
+          const std::size_t n = config.lidar_input.keep_measured_points ? point_downsampler.count_at(scan_ds[i], i)
+                                                                        : downsampler.count_at(scan_ds[i], i);
+          degeneracy_returns.push_back(static_cast<double>(n));
+        }
+      }
+      const DegeneracyScatter d =
+          degeneracy_normal_scatter(scan_map, scan_ds, degeneracy_returns, lidar_map,
+                                    T_world_body * extrinsics.T_body_lidar, degeneracy);
       report.min_normalized_eigenvalue = min_normalized_eigenvalue(d.scatter);
       if (config.degeneracy_keep_scan_only) {
         report.min_normalized_eigenvalue =

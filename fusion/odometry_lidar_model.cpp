@@ -48,17 +48,11 @@ LidarPlaneModel::LidarPlaneModel(const VoxelMap& map, const PointToPlaneConfig& 
       min_planarity_(min_planarity),
       scatter_min_planarity_(scatter_min_planarity),
       plane_uncertainty_(plane_uncertainty) {
-  if (config.neighbours < 3 || config.neighbours > Neighbours::kMax) {
-    throw std::invalid_argument("LidarPlaneModel: neighbours must be 3.." + std::to_string(Neighbours::kMax) +
-                                ", got " + std::to_string(config.neighbours) + ".");
-  }
-  if (!(config.max_neighbour_distance > 0.0) || !(config.max_plane_distance > 0.0) ||
-      !(config.range_sigma >= 0.0) || !(config.min_sigma > 0.0) || !(config.gate_scale > 0.0) ||
-      !(min_planarity >= 0.0 && min_planarity <= 1.0) ||
+  check_point_to_plane_config(config, "LidarPlaneModel");
+  if (!(min_planarity >= 0.0 && min_planarity <= 1.0) ||
       !(scatter_min_planarity >= 0.0 && scatter_min_planarity <= min_planarity)) {
     throw std::invalid_argument(
-        "LidarPlaneModel: distances, min_sigma and gate_scale must be positive, range_sigma >= 0, "
-        "min_planarity in [0, 1] and scatter_min_planarity in [0, min_planarity].");
+        "LidarPlaneModel: min_planarity must be in [0, 1] and scatter_min_planarity in [0, min_planarity].");
   }
 }
 
@@ -66,33 +60,17 @@ std::optional<LidarPlaneModel::PlaneFit> LidarPlaneModel::fit(const Neighbours& 
                                                               double min_planarity) {
   const int n = nb.count;
   if (n < std::max(config.neighbours, 3)) return std::nullopt;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (int i = 0; i < n; ++i) c += nb.points[i].cast<double>();
-  c /= n;
-  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d d = nb.points[i].cast<double>() - c;
-    S.noalias() += d * d.transpose();
-  }
-  S /= n;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(S);  // ascending
-  if (es.info() != Eigen::Success) return std::nullopt;
-  const Eigen::Vector3d l = es.eigenvalues();
+  const std::optional<NeighbourPca> pca = neighbour_pca(nb);
+  if (!pca) return std::nullopt;
+  const Eigen::Vector3d& l = pca->eigenvalues;
   if (!(l(1) > kMinSpread) || !(l(1) >= min_planarity * l(2))) return std::nullopt;
+  const std::optional<Plane> plane = pca_plane(nb, *pca, config.max_plane_distance);
+  if (!plane) return std::nullopt;
   PlaneFit f;
-  f.plane.normal = es.eigenvectors().col(0).normalized();
-  f.plane.offset = -f.plane.normal.dot(c);
-  double sum2 = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double dist = f.plane.normal.dot(nb.points[i].cast<double>()) + f.plane.offset;
-    if (std::abs(dist) > config.max_plane_distance) return std::nullopt;
-    sum2 += dist * dist;
-  }
-  f.plane.rms = std::sqrt(sum2 / n);
-  f.centroid = c;
-  f.e_mid = es.eigenvectors().col(1);
-  f.e_max = es.eigenvectors().col(2);
+  f.plane = *plane;
+  f.centroid = pca->centroid;
+  f.e_mid = pca->axes.col(1);
+  f.e_max = pca->axes.col(2);
   f.l_mid = l(1);
   f.l_max = l(2);
   f.count = n;
@@ -114,15 +92,8 @@ double LidarPlaneModel::variance(const PlaneFit& f, const Eigen::Vector3d& p_wor
 void LidarPlaneModel::set_scan(std::span<const Eigen::Vector3d> points_sensor,
                                const Eigen::Isometry3d& T_body_sensor) {
   T_body_sensor_ = T_body_sensor;
-  points_.clear();
-  points_.reserve(points_sensor.size());
-  const Eigen::Matrix3d R_body_sensor = T_body_sensor.linear();
-  for (const Eigen::Vector3d& p : points_sensor) {
-    const double range = p.norm();
-    if (!std::isfinite(range) || range < 1e-6) continue;
-    points_.push_back(ScanPoint{T_body_sensor * p, R_body_sensor * (p / range), range});
-  }
-  matches_.assign(points_.size(), Match{});
+  body_scan_points(points_sensor, T_body_sensor, points_);
+  fits_.assign(points_.size(), std::nullopt);
   associated_ = false;
   matched_ = 0;
   pose_information_.setZero();
@@ -146,49 +117,36 @@ double LidarPlaneModel::elevation_spread(const Neighbours& nb, const Eigen::Isom
 }
 
 void LidarPlaneModel::associate(const NavState& x) {
-  Neighbours nb;
   Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
   T_world_body.linear() = x.R_world_body;
   T_world_body.translation() = x.p_world_body;
   const Eigen::Isometry3d T_sensor_world = (T_world_body * T_body_sensor_).inverse();
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    const Eigen::Vector3d q = x.R_world_body * points_[i].p_body + x.p_world_body;
-    map_.knn(q, config_.neighbours, config_.max_neighbour_distance, nb);
-    auto f = fit(nb, config_, scatter_min_planarity_);
+  for_each_neighbourhood(x, points_, map_, config_, [&](std::size_t i, const Neighbours& nb) {
+    std::optional<PlaneFit>& f = fits_[i];
+    f = fit(nb, config_, scatter_min_planarity_);
     if (f && config_.min_elevation_spread > 0.0 &&
         elevation_spread(nb, T_sensor_world) < config_.min_elevation_spread) {
       f.reset();  // one scan line seen edge-on (the header says why)
     }
-    matches_[i].valid = f.has_value();
-    if (f) matches_[i].fit = *f;
-  }
+  });
   associated_at_ = x;
   associated_ = true;
 }
 
 void LidarPlaneModel::linearize(const NavState& x, int iteration, NormalEquations& eq) {
   if (needs_association(x, iteration, associated_, associated_at_, config_)) associate(x);
-
-  matched_ = 0;
-  pose_information_.setZero();
   normal_scatter_.setZero();
-  Eigen::Matrix<double, 1, 6> J;
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    if (!matches_[i].valid) continue;
-    const PlaneFit& f = matches_[i].fit;
-    const double r = point_to_plane_residual(x, points_[i].p_body, f.plane, &J);
-    if (!(std::abs(r) < config_.gate_scale * std::sqrt(points_[i].range))) continue;  // also NaN
-    // Less the fit noise, so that a plain tunnel's scatter tends to zero along its axis as the
-    // simulator's truth on the true normals does, instead of to the noise floor.
-    normal_scatter_.noalias() += debiased_normal_outer(f, config_);
-    if (f.planarity < min_planarity_) continue;  // the degeneracy test only
-    const Eigen::Vector3d p_world = x.R_world_body * points_[i].p_body + x.p_world_body;
-    const double inv_var =
-        1.0 / variance(f, p_world, x.R_world_body * points_[i].ray_body, config_, plane_uncertainty_);
-    eq.add_pose_row(r, J, inv_var);
-    pose_information_.noalias() += J.transpose() * inv_var * J;
-    ++matched_;
-  }
+  matched_ = add_plane_rows(
+      x, points_, config_, [&](std::size_t i) { return fits_[i] ? &fits_[i]->plane : nullptr; },
+      [&](std::size_t i, const Eigen::Vector3d& p_world, const Eigen::Vector3d& ray_world) -> std::optional<double> {
+        const PlaneFit& f = *fits_[i];
+        // Less the fit noise, so that a plain tunnel's scatter tends to zero along its axis as the
+        // simulator's truth on the true normals does, instead of to the noise floor.
+        normal_scatter_.noalias() += debiased_normal_outer(f, config_);
+        if (f.planarity < min_planarity_) return std::nullopt;  // the degeneracy test only
+        return 1.0 / variance(f, p_world, ray_world, config_, plane_uncertainty_);
+      },
+      eq, pose_information_);
 }
 
 }  // namespace afrlio::fusion

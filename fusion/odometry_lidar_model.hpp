@@ -28,6 +28,7 @@
 // height changes with the sensor's distance, not a surface. With PointToPlaneConfig::
 // min_elevation_spread > 0 a neighbourhood whose points span less elevation than that, seen from
 // the sensor at the iterate, is rejected.
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -93,16 +94,6 @@ class LidarPlaneModel : public MeasurementModel {
                          const PointToPlaneConfig& config, bool plane_uncertainty = true);
 
  private:
-  struct ScanPoint {
-    Eigen::Vector3d p_body;
-    Eigen::Vector3d ray_body;
-    double range = 0.0;
-  };
-  struct Match {
-    bool valid = false;
-    PlaneFit fit;
-  };
-
   void associate(const NavState& x);
 
   const VoxelMap& map_;
@@ -111,8 +102,8 @@ class LidarPlaneModel : public MeasurementModel {
   double scatter_min_planarity_;
   bool plane_uncertainty_;
   Eigen::Isometry3d T_body_sensor_ = Eigen::Isometry3d::Identity();
-  std::vector<ScanPoint> points_;
-  std::vector<Match> matches_;
+  std::vector<BodyScanPoint> points_;
+  std::vector<std::optional<PlaneFit>> fits_;  // per point, from the last association
   NavState associated_at_;
   bool associated_ = false;
   int matched_ = 0;

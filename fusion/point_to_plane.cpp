@@ -1,5 +1,6 @@
 #include "fusion/point_to_plane.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -7,33 +8,34 @@
 #include <Eigen/Eigenvalues>
 
 namespace afrlio::fusion {
-std::optional<Plane> fit_plane(const Neighbours& neighbours, int min_points, double max_plane_distance,
-                               double min_spread) {
+
+std::optional<NeighbourPca> neighbour_pca(const Neighbours& neighbours) {
   const int n = neighbours.count;
-  if (n < std::max(min_points, 3)) return std::nullopt;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (int i = 0; i < n; ++i) centroid += neighbours.points[i].cast<double>();
-  centroid /= n;
+  if (n < 3) return std::nullopt;
+  NeighbourPca pca;
+  for (int i = 0; i < n; ++i) pca.centroid += neighbours.points[i].cast<double>();
+  pca.centroid /= n;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d d = neighbours.points[i].cast<double>() - centroid;
+    const Eigen::Vector3d d = neighbours.points[i].cast<double>() - pca.centroid;
     cov.noalias() += d * d.transpose();
   }
   cov /= n;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(cov);  // eigenvalues ascending
-  // Below min_spread along the second axis the neighbours are on a line (a single far ring of
-  // a spinning LiDAR): the normal about that line is undefined.
-  if (eig.info() != Eigen::Success || !(eig.eigenvalues()(1) > min_spread * min_spread)) return std::nullopt;
+  if (eig.info() != Eigen::Success) return std::nullopt;
+  pca.eigenvalues = eig.eigenvalues();
+  pca.axes = eig.eigenvectors();
+  return pca;
+}
+
+std::optional<Plane> pca_plane(const Neighbours& neighbours, const NeighbourPca& pca, double max_plane_distance) {
+  const int n = neighbours.count;
   Plane plane;
-  plane.normal = eig.eigenvectors().col(0).normalized();
-  plane.centroid = centroid;
+  plane.normal = pca.axes.col(0).normalized();
+  plane.centroid = pca.centroid;
   plane.points = n;
-  for (int i = 1; i < 3; ++i) {
-    const Eigen::Vector3d e = eig.eigenvectors().col(i);
-    plane.tilt_information_inverse.noalias() += e * e.transpose() / (n * eig.eigenvalues()(i));
-  }
-  plane.offset = -plane.normal.dot(centroid);
+  plane.offset = -plane.normal.dot(pca.centroid);
   double sum2 = 0.0;
   for (int i = 0; i < n; ++i) {
     const double dist = plane.normal.dot(neighbours.points[i].cast<double>()) + plane.offset;
@@ -41,6 +43,23 @@ std::optional<Plane> fit_plane(const Neighbours& neighbours, int min_points, dou
     sum2 += dist * dist;
   }
   plane.rms = std::sqrt(sum2 / n);
+  return plane;
+}
+
+std::optional<Plane> fit_plane(const Neighbours& neighbours, int min_points, double max_plane_distance,
+                               double min_spread) {
+  const int n = neighbours.count;
+  if (n < std::max(min_points, 3)) return std::nullopt;
+  const std::optional<NeighbourPca> pca = neighbour_pca(neighbours);
+  // Below min_spread along the second axis the neighbours are on a line (a single far ring of
+  // a spinning LiDAR): the normal about that line is undefined.
+  if (!pca || !(pca->eigenvalues(1) > min_spread * min_spread)) return std::nullopt;
+  std::optional<Plane> plane = pca_plane(neighbours, *pca, max_plane_distance);
+  if (!plane) return std::nullopt;
+  for (int i = 1; i < 3; ++i) {
+    const Eigen::Vector3d e = pca->axes.col(i);
+    plane->tilt_information_inverse.noalias() += e * e.transpose() / (n * pca->eigenvalues(i));
+  }
   return plane;
 }
 
@@ -65,31 +84,43 @@ double point_to_plane_residual(const NavState& x, const Eigen::Vector3d& p_body,
   return plane.normal.dot(p_world) + plane.offset;
 }
 
-PointToPlaneModel::PointToPlaneModel(const VoxelMap& map, const PointToPlaneConfig& config)
-    : map_(map), config_(config) {
+void check_point_to_plane_config(const PointToPlaneConfig& config, const char* who) {
   if (config.neighbours < 3 || config.neighbours > Neighbours::kMax) {
-    throw std::invalid_argument("PointToPlaneModel: neighbours must be 3.." + std::to_string(Neighbours::kMax) +
+    throw std::invalid_argument(std::string(who) + ": neighbours must be 3.." + std::to_string(Neighbours::kMax) +
                                 ", got " + std::to_string(config.neighbours) + ".");
   }
   if (!(config.max_neighbour_distance > 0.0) || !(config.max_plane_distance > 0.0) ||
-      !(config.range_sigma >= 0.0) || !(config.min_sigma > 0.0) || !(config.gate_scale > 0.0) ||
-      !(config.min_spread >= 0.0)) {
-    throw std::invalid_argument(
-        "PointToPlaneModel: distances, min_sigma and gate_scale must be positive and range_sigma >= 0.");
+      !(config.range_sigma >= 0.0) || !(config.min_sigma > 0.0) || !(config.gate_scale > 0.0)) {
+    throw std::invalid_argument(std::string(who) +
+                                ": distances, min_sigma and gate_scale must be positive and range_sigma >= 0.");
+  }
+}
+
+void body_scan_points(std::span<const Eigen::Vector3d> points_sensor, const Eigen::Isometry3d& T_body_sensor,
+                      std::vector<BodyScanPoint>& out) {
+  out.clear();
+  out.reserve(points_sensor.size());
+  const Eigen::Matrix3d R_body_sensor = T_body_sensor.linear();
+  for (const Eigen::Vector3d& p : points_sensor) {
+    const double range = p.norm();
+    if (!std::isfinite(range) || range < 1e-6) continue;
+    out.push_back(BodyScanPoint{T_body_sensor * p, R_body_sensor * (p / range), range});
+  }
+}
+
+PointToPlaneModel::PointToPlaneModel(const VoxelMap& map, const PointToPlaneConfig& config)
+    : map_(map), config_(config) {
+  check_point_to_plane_config(config, "PointToPlaneModel");
+  if (!(config.min_spread >= 0.0)) {
+    throw std::invalid_argument("PointToPlaneModel: min_spread must be >= 0, got " +
+                                std::to_string(config.min_spread) + " m.");
   }
 }
 
 void PointToPlaneModel::set_scan(std::span<const Eigen::Vector3d> points_sensor,
                                  const Eigen::Isometry3d& T_body_sensor) {
-  points_.clear();
-  points_.reserve(points_sensor.size());
-  const Eigen::Matrix3d R_body_sensor = T_body_sensor.linear();
-  for (const Eigen::Vector3d& p : points_sensor) {
-    const double range = p.norm();
-    if (!std::isfinite(range) || range < 1e-6) continue;
-    points_.push_back(ScanPoint{T_body_sensor * p, R_body_sensor * (p / range), range});
-  }
-  matches_.assign(points_.size(), Match{});
+  body_scan_points(points_sensor, T_body_sensor, points_);
+  planes_.assign(points_.size(), std::nullopt);
   associated_ = false;
 }
 
@@ -102,36 +133,21 @@ bool needs_association(const NavState& x, int iteration, bool associated, const 
 }
 
 void PointToPlaneModel::associate(const NavState& x) {
-  Neighbours neighbours;
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    const Eigen::Vector3d p_world = x.R_world_body * points_[i].p_body + x.p_world_body;
-    map_.knn(p_world, config_.neighbours, config_.max_neighbour_distance, neighbours);
-    const auto plane = fit_plane(neighbours, config_.neighbours, config_.max_plane_distance, config_.min_spread);
-    matches_[i].valid = plane.has_value();
-    if (plane) matches_[i].plane = *plane;
-  }
+  for_each_neighbourhood(x, points_, map_, config_, [&](std::size_t i, const Neighbours& neighbours) {
+    planes_[i] = fit_plane(neighbours, config_.neighbours, config_.max_plane_distance, config_.min_spread);
+  });
   associated_at_ = x;
   associated_ = true;
 }
 
 void PointToPlaneModel::linearize(const NavState& x, int iteration, NormalEquations& eq) {
   if (needs_association(x, iteration, associated_, associated_at_, config_)) associate(x);
-
-  matched_ = 0;
-  pose_information_.setZero();
-  Eigen::Matrix<double, 1, 6> J;
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    if (!matches_[i].valid) continue;
-    const Plane& plane = matches_[i].plane;
-    const double r = point_to_plane_residual(x, points_[i].p_body, plane, &J);
-    if (!(std::abs(r) < config_.gate_scale * std::sqrt(points_[i].range))) continue;  // also NaN
-    const Eigen::Vector3d q_world = x.R_world_body * points_[i].p_body + x.p_world_body;
-    const double variance = point_to_plane_variance(plane, q_world, x.R_world_body * points_[i].ray_body, config_);
-    const double inv_var = 1.0 / variance;
-    eq.add_pose_row(r, J, inv_var);
-    pose_information_.noalias() += J.transpose() * inv_var * J;
-    ++matched_;
-  }
+  matched_ = add_plane_rows(
+      x, points_, config_, [&](std::size_t i) { return planes_[i] ? &*planes_[i] : nullptr; },
+      [&](std::size_t i, const Eigen::Vector3d& q_world, const Eigen::Vector3d& ray_world) -> std::optional<double> {
+        return 1.0 / point_to_plane_variance(*planes_[i], q_world, ray_world, config_);
+      },
+      eq, pose_information_);
 }
 
 }  // namespace afrlio::fusion

@@ -12,6 +12,7 @@
 // A = sum_i e_i e_i^T / (k lambda_i) over the two in-plane principal axes: the variance of the
 // fitted normal (a PCA fit of k points tilts by s / sqrt(k lambda_i) about each in-plane axis)
 // seen at the query. Sparse, nearly collinear or off-centre neighbourhoods weigh less.
+#include <cmath>
 #include <optional>
 #include <span>
 #include <vector>
@@ -34,6 +35,21 @@ struct Plane {
   Eigen::Matrix3d tilt_information_inverse = Eigen::Matrix3d::Zero();  // A above, 1/m^2
 };
 
+// The principal axes of a neighbourhood: its centroid and the eigen-decomposition of its per-point
+// covariance, eigenvalues ascending (axes.col(i) is the axis of eigenvalues(i)). Both scan-to-map
+// models fit their planes from it. nullopt for fewer than 3 neighbours or if the solver fails.
+struct NeighbourPca {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  // m^2
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+};
+std::optional<NeighbourPca> neighbour_pca(const Neighbours& neighbours);
+
+// The plane through pca's centroid normal to its smallest axis, with the RMS distance of the
+// neighbours from it (and centroid, points); nullopt if any is farther than max_plane_distance
+// (FAST-LIO2's 0.1 m rejection). tilt_information_inverse is left zero.
+std::optional<Plane> pca_plane(const Neighbours& neighbours, const NeighbourPca& pca, double max_plane_distance);
+
 // Least-squares plane (PCA) through the neighbours. nullopt when there are fewer than
 // min_points, the points are nearly collinear (second principal standard deviation below
 // min_spread), or any point is farther than max_plane_distance from the plane (FAST-LIO2's
@@ -55,6 +71,62 @@ bool needs_association(const NavState& x, int iteration, bool associated, const 
 double point_to_plane_residual(const NavState& x, const Eigen::Vector3d& p_body, const Plane& plane,
                                Eigen::Matrix<double, 1, 6>* J_r_pose = nullptr);
 
+// Throws std::invalid_argument naming `who` unless config.neighbours is 3..Neighbours::kMax, the
+// distances, min_sigma and gate_scale are positive and range_sigma >= 0 (both models check it).
+void check_point_to_plane_config(const PointToPlaneConfig& config, const char* who);
+
+// A scan point of the scan-to-map models in the body frame, with its unit ray from the sensor.
+struct BodyScanPoint {
+  Eigen::Vector3d p_body = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ray_body = Eigen::Vector3d::UnitX();  // unit
+  double range = 0.0;                                    // m, from the sensor
+};
+
+// A scan in the sensor frame to the body frame (both models' set_scan): non-finite points and
+// points at the sensor origin are dropped. `out` is overwritten.
+void body_scan_points(std::span<const Eigen::Vector3d> points_sensor, const Eigen::Isometry3d& T_body_sensor,
+                      std::vector<BodyScanPoint>& out);
+
+// Both models' association loop: visit(i, neighbours) with the k nearest map points of each scan
+// point at the iterate x.
+template <class Visit>
+void for_each_neighbourhood(const NavState& x, std::span<const BodyScanPoint> points, const VoxelMap& map,
+                            const PointToPlaneConfig& config, Visit&& visit) {
+  Neighbours neighbours;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d q_world = x.R_world_body * points[i].p_body + x.p_world_body;
+    map.knn(q_world, config.neighbours, config.max_neighbour_distance, neighbours);
+    visit(i, neighbours);
+  }
+}
+
+// Both models' linearisation loop: every scan point whose plane_of(i) is not null and whose
+// residual passes FAST-LIO2's gate |r| < gate_scale sqrt(range) is offered to
+// inverse_variance(i, q_world, ray_world), which returns its row's weight 1 / sigma^2 (nullopt:
+// not used). The rows go into eq, their information into `information` (zeroed first).
+// Returns the rows added.
+template <class PlaneOf, class InverseVariance>
+int add_plane_rows(const NavState& x, std::span<const BodyScanPoint> points, const PointToPlaneConfig& config,
+                   PlaneOf&& plane_of, InverseVariance&& inverse_variance, NormalEquations& eq,
+                   Eigen::Matrix<double, 6, 6>& information) {
+  information.setZero();
+  int rows = 0;
+  Eigen::Matrix<double, 1, 6> J;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Plane* plane = plane_of(i);
+    if (plane == nullptr) continue;
+    const double r = point_to_plane_residual(x, points[i].p_body, *plane, &J);
+    if (!(std::abs(r) < config.gate_scale * std::sqrt(points[i].range))) continue;  // also NaN
+    const Eigen::Vector3d q_world = x.R_world_body * points[i].p_body + x.p_world_body;
+    const std::optional<double> inv_var = inverse_variance(i, q_world, Eigen::Vector3d(x.R_world_body * points[i].ray_body));
+    if (!inv_var) continue;
+    eq.add_pose_row(r, J, *inv_var);
+    information.noalias() += J.transpose() * *inv_var * J;
+    ++rows;
+  }
+  return rows;
+}
+
 class PointToPlaneModel : public MeasurementModel {
  public:
   // The map must outlive the model; it is only read.
@@ -73,22 +145,12 @@ class PointToPlaneModel : public MeasurementModel {
   const Eigen::Matrix<double, 6, 6>& pose_information() const { return pose_information_; }
 
  private:
-  struct ScanPoint {
-    Eigen::Vector3d p_body;
-    Eigen::Vector3d ray_body;  // unit
-    double range = 0.0;        // m, from the sensor
-  };
-  struct Match {
-    bool valid = false;
-    Plane plane;
-  };
-
   void associate(const NavState& x);
 
   const VoxelMap& map_;
   PointToPlaneConfig config_;
-  std::vector<ScanPoint> points_;
-  std::vector<Match> matches_;
+  std::vector<BodyScanPoint> points_;
+  std::vector<std::optional<Plane>> planes_;  // per point, from the last association
   NavState associated_at_;
   bool associated_ = false;
   int matched_ = 0;

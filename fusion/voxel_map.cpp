@@ -271,15 +271,29 @@ VoxelDownsampler::VoxelDownsampler(double leaf_size) {
 void VoxelDownsampler::apply(std::span<const Eigen::Vector3d> in, std::vector<Eigen::Vector3d>& out) {
   index_.clear();
   sums_.clear();
+  keys_.clear();
   for (const Eigen::Vector3d& p : in) {
     const auto leaf = VoxelKey::coords(p, inv_leaf_);
     if (!leaf) continue;
-    auto [slot, inserted] = index_.insert(VoxelKey::pack(*leaf), static_cast<std::uint32_t>(sums_.size()));
-    if (inserted) sums_.emplace_back(Eigen::Vector4d::Zero());
+    const std::uint64_t key = VoxelKey::pack(*leaf);
+    auto [slot, inserted] = index_.insert(key, static_cast<std::uint32_t>(sums_.size()));
+    if (inserted) {
+      sums_.emplace_back(Eigen::Vector4d::Zero());
+      keys_.push_back(key);
+    }
     sums_[*slot] += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
   }
   out.resize(sums_.size());
   for (std::size_t i = 0; i < sums_.size(); ++i) out[i] = sums_[i].head<3>() / sums_[i].w();
+}
+
+std::size_t VoxelDownsampler::count_at(const Eigen::Vector3d& p, std::size_t hint) const {
+  const auto leaf = VoxelKey::coords(p, inv_leaf_);
+  if (!leaf) return 0;
+  const std::uint64_t key = VoxelKey::pack(*leaf);
+  if (hint < keys_.size() && keys_[hint] == key) return static_cast<std::size_t>(sums_[hint].w());
+  const std::uint32_t* slot = index_.find(key);
+  return slot == nullptr ? 0 : static_cast<std::size_t>(sums_[*slot].w());
 }
 
 }  // namespace afrlio::fusion

@@ -107,11 +107,17 @@ class VoxelDownsampler {
   explicit VoxelDownsampler(double leaf_size);
   // Non-finite points are dropped. `out` is overwritten.
   void apply(std::span<const Eigen::Vector3d> in, std::vector<Eigen::Vector3d>& out);
+  // How many points of the last apply() fell in the leaf that holds p (0 if none): the raw
+  // returns of an output point's voxel, without a second pass over the input. The leaf of
+  // output point `hint` (p's own, for an output point) is tried before the hash table.
+  std::size_t count_at(const Eigen::Vector3d& p, std::size_t hint = kNoHint) const;
+  static constexpr std::size_t kNoHint = ~std::size_t{0};
 
  private:
   double inv_leaf_;
   FlatHashMap<std::uint32_t> index_;
   std::vector<Eigen::Vector4d> sums_;  // xyz sum, count
+  std::vector<std::uint64_t> keys_;    // per output: its leaf's key
 };
 
 }  // namespace afrlio::fusion

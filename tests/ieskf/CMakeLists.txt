@@ -32,3 +32,9 @@ afrlio_add_benchmark(NAME bench_ieskf_map
 afrlio_add_benchmark(NAME bench_ieskf_update
   SOURCES bench_update.cpp
   LIBS afrlio_fusion afrlio_ieskf_test_support)
+
+# The front end's per-frame shortcuts (voxel counts, reused feature buffers, coarse scan cells,
+# the shared plane fit) against the long way.
+afrlio_add_test(NAME test_ieskf_front_end_buffers
+  SOURCES test_front_end_buffers.cpp
+  LIBS afrlio_fusion)
