@@ -4,7 +4,7 @@ duration: 120
 seed: 4
 
 world:
-  ground: {size: [400, 300]}
+  ground: {size: [580, 300]}     # centred on the origin: covers the boulevard and its cars (x -180..180 m) with 100 m to spare
   boxes:
     - {center: [-187.5, -97.5, 1.5], size: [6, 5, 3], yaw_deg: 0, reflectivity: 0.3}
     - {center: [-187.5, -82.5, 6.75], size: [9, 6, 13.5], yaw_deg: 15, reflectivity: 0.5}

@@ -4,7 +4,7 @@ duration: 90
 seed: 3
 
 world:
-  ground: {size: [700, 200]}
+  ground: {size: [900, 220]}     # centred on the origin: covers the road (x 0..350, y 0..10 m) with 100 m to spare
   tunnels:
     - {from: [100, 0], to: [300, 0], width: 10, height: 6}
   meshes:

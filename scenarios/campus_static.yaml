@@ -3,7 +3,7 @@ description: "U_A0 in spirit: a static campus loop between buildings, poles and 
 duration: 120
 seed: 11
 world:
-  ground: {size: [300, 300]}
+  ground: {size: [400, 300]}     # centred on the origin: covers the loop (x -10..100, y 0..42 m) with 100 m to spare
   boxes:
     - {center: [30, 25, 6], size: [40, 14, 12], reflectivity: 0.6}
     - {center: [30, -25, 5], size: [40, 14, 10], reflectivity: 0.5}

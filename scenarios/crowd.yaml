@@ -3,7 +3,7 @@ description: "U_C0 in spirit: a plaza with pedestrians crossing in front of the 
 duration: 60
 seed: 12
 world:
-  ground: {size: [200, 200]}
+  ground: {size: [300, 240]}     # centred on the origin: covers the path and the crowd (x 0..50, y -10..10 m) with 100 m to spare
   boxes:
     - {center: [25, 18, 5], size: [50, 8, 10]}
     - {center: [25, -18, 5], size: [50, 8, 10]}

@@ -4,7 +4,7 @@ duration: 60
 seed: 1
 
 world:
-  ground: {size: [400, 200]}
+  ground: {size: [540, 260]}     # centred on the origin: covers the path (x -10..170, y -25..0 m) with 100 m to spare
   boxes:
     - {center: [20, 12, 4], size: [16, 8, 8], reflectivity: 0.6}
     - {center: [45, -12, 5], size: [12, 10, 10], yaw_deg: 15}

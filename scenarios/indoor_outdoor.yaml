@@ -3,7 +3,7 @@ description: "An indoor-outdoor transition: out of a hall through a door-like po
 duration: 90
 seed: 18
 world:
-  ground: {size: [200, 200]}
+  ground: {size: [400, 240]}     # centred on the origin: covers the path (x 0..100, y 0..20 m) with 100 m to spare
   boxes:
     - {center: [20, 10, 5], size: [60, 1, 10]}
     - {center: [20, -10, 5], size: [60, 1, 10]}

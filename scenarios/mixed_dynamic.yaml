@@ -3,7 +3,7 @@ description: "U_F0 in spirit: a campus street shared by pedestrians and cars, wi
 duration: 80
 seed: 14
 world:
-  ground: {size: [300, 300]}
+  ground: {size: [420, 420]}     # centred on the origin: covers the path and every actor (x -20..100, y -20..100 m) with 100 m to spare
   boxes:
     - {center: [30, 14, 6], size: [40, 8, 12]}
     - {center: [30, -14, 6], size: [40, 8, 12]}

@@ -3,7 +3,7 @@ description: "The paper's smoke experiment: a Jackal at 2 m/s with a VLP-16 and 
 duration: 80
 seed: 17
 world:
-  ground: {size: [300, 200]}
+  ground: {size: [500, 200]}     # centred on the origin: covers the path (x 0..150 m) with 100 m to spare
   boxes:
     - {center: [20, 15, 4], size: [30, 8, 8]}
     - {center: [20, -15, 4], size: [30, 8, 8]}

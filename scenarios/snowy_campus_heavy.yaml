@@ -6,7 +6,7 @@ description: "R_A2 in moderate snow: the static campus loop of snowy_campus at 0
 duration: 120
 seed: 11
 world:
-  ground: {size: [300, 300]}
+  ground: {size: [400, 300]}     # centred on the origin: covers the loop (x -10..100, y 0..42 m) with 100 m to spare
   precipitation: {type: snow, rate_mm_h: 0.5, flake_diameter: 0.003, fall_speed: 1.0}
   boxes:
     - {center: [30, 25, 6], size: [40, 14, 12], reflectivity: 0.6}

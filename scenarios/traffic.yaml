@@ -3,7 +3,7 @@ description: "U_D0 in spirit: a street with cars passing in both directions and 
 duration: 60
 seed: 13
 world:
-  ground: {size: [400, 100]}
+  ground: {size: [620, 220]}     # centred on the origin: covers the road and every car (x -40..200 m) with 100 m to spare
   boxes:
     - {center: [40, 16, 8], size: [60, 10, 16]}
     - {center: [120, 16, 10], size: [70, 10, 20]}

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fusion/lidar_precipitation_filter.hpp"
+#include "tests/fusion_precip/synthetic_beam.hpp"
 
 namespace {
 
@@ -32,14 +33,7 @@ std::vector<LidarPoint> synthetic_scan(double flake_share, std::uint64_t seed) {
         intensity = static_cast<float>(std::floor(2.0 * u(rng)));
       }
       r += noise(rng);
-      LidarPoint p;
-      p.x = static_cast<float>(r * std::cos(el) * std::cos(az));
-      p.y = static_cast<float>(r * std::cos(el) * std::sin(az));
-      p.z = static_cast<float>(r * std::sin(el));
-      p.intensity = intensity;
-      p.ring = static_cast<std::uint16_t>(ring);
-      p.time = static_cast<float>(55.296e-6 * k);
-      out.push_back(p);
+      out.push_back(afrlio::precip_test::beam_return(r, el, az, ring, k, intensity));
     }
   }
   return out;

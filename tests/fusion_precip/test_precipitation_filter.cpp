@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fusion/lidar_precipitation_filter.hpp"
+#include "tests/fusion_precip/synthetic_beam.hpp"
 
 namespace afrlio::fusion {
 namespace {
@@ -25,14 +26,7 @@ constexpr int kFirings = 1800;  // 0.2 deg apart
 // The return of beam (ring, firing) at `range`.
 LidarPoint beam(double range, int ring, int firing, float intensity) {
   const double el = (-15.0 + 2.0 * ring) * kDeg, az = 0.2 * kDeg * firing;
-  LidarPoint p;
-  p.x = static_cast<float>(range * std::cos(el) * std::cos(az));
-  p.y = static_cast<float>(range * std::cos(el) * std::sin(az));
-  p.z = static_cast<float>(range * std::sin(el));
-  p.intensity = intensity;
-  p.ring = static_cast<std::uint16_t>(ring);
-  p.time = static_cast<float>(55.296e-6 * firing);
-  return p;
+  return precip_test::beam_return(range, el, az, ring, firing, intensity);
 }
 
 // A wall x = d seen over |y| < half, with range noise; each beam answered instead by a flake

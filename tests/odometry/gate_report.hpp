@@ -1,10 +1,15 @@
 #pragma once
 // Printing and checking helpers shared by the gate tests.
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "odometry_harness.hpp"
+#include "switching.hpp"
 
 namespace afrlio::odometry_test {
 
@@ -35,6 +40,31 @@ inline std::vector<MethodResult> run_gate_scene(const char* name, const Scene& s
   auto out = run_scene(scene, o);
   print_summary(name, out);
   return out;
+}
+
+// The switching gate: the simulator reports at least one sustained degradation, and for each
+// stretch the method enters radar mode within 0.5 s of its onset and, when the run goes on for
+// 2 s after its recovery, is back in LiDAR mode within 2 s of it (one line printed per stretch).
+// The stretches go to `spans` when given. Call it in ASSERT_NO_FATAL_FAILURE.
+inline void expect_switches_with_degradation(const char* scene, const MethodResult& r,
+                                             std::vector<DegradedSpan>* spans = nullptr) {
+  const std::vector<DegradedSpan> found = degraded_spans(r.frames);
+  if (spans) *spans = found;
+  ASSERT_FALSE(found.empty()) << "the simulator reports no sustained degradation";
+  for (const auto& s : found) {
+    const auto in = first_in_mode(r.frames, s.onset - 0.5, fusion::Mode::kRadar);
+    ASSERT_TRUE(in.has_value());
+    const auto back = first_in_mode(r.frames, *in, fusion::Mode::kLidar);
+    std::printf("[%s] degraded %.1f..%.1f s: radar mode from %.1f s (%+.2f s), LiDAR again at %s\n", scene,
+                s.onset, s.recovery, *in, *in - s.onset, back ? std::to_string(*back).c_str() : "never");
+    EXPECT_LE(*in - s.onset, 0.5);
+    EXPECT_GE(*in - s.onset, -0.5);
+    if (s.recovery < r.frames.back().t - 2.0) {
+      ASSERT_TRUE(back.has_value());
+      EXPECT_LE(*back - s.recovery, 2.0);
+      EXPECT_GE(*back - s.recovery, -0.5);
+    }
+  }
 }
 
 }  // namespace afrlio::odometry_test

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -35,6 +36,22 @@ sim::CylinderConfig pole(double x, double y, double radius, double height) {
   c.radius = radius;
   c.height = height;
   return c;
+}
+
+// What every gate scene sets the same way: GPS off, the seed, the simulated seconds, the ground's
+// [x, y] extent (centred on the origin; at least 100 m past the path, so the sensors never see
+// the end of the world) and the robot's path; the caller adds the world's bodies.
+Scene gate_scene(const char* name, std::uint64_t seed, double duration, const Eigen::Vector2d& ground,
+                 std::vector<Eigen::Vector2d> waypoints, double speed) {
+  Scene s;
+  s.name = name;
+  s.sensors = sensors_without_gps();
+  s.seed = seed;
+  s.duration = duration;
+  s.world.ground.size = ground;
+  s.trajectory.waypoints = std::move(waypoints);
+  s.trajectory.speed = speed;
+  return s;
 }
 
 }  // namespace
@@ -167,30 +184,19 @@ double path_length(const std::vector<Frame>& frames) {
 
 Scene clear_scene() {
   // campus_static in spirit: a static street past buildings and poles, no moving actors.
-  Scene s;
-  s.name = "clear";
-  s.sensors = sensors_without_gps();
-  s.seed = 11;
-  s.duration = 50.0;
-  s.world.ground.size = Eigen::Vector2d(300.0, 300.0);
+  Scene s = gate_scene("clear", 11, 50.0, {300.0, 300.0},
+                       {{0, 0}, {60, 0}, {100, 0}, {100, 40}, {60, 42}, {20, 40}}, 2.0);
   s.world.boxes = {box(30, 25, 6, 40, 14, 12), box(30, -25, 5, 40, 14, 10), box(85, 25, 8, 24, 20, 16),
                    box(85, -25, 4, 24, 18, 8, 10), box(60, 60, 7, 50, 12, 14), box(60, -60, 7, 50, 12, 14),
                    box(120, 0, 5, 10, 40, 10)};
   s.world.cylinders = {pole(10, 8, 0.3, 4), pole(20, 8, 0.3, 4), pole(40, 8, 0.3, 4), pole(60, 8, 0.3, 4),
                        pole(10, -8, 0.5, 6), pole(50, -8, 0.5, 6), pole(100, 40, 0.5, 6), pole(100, -40, 0.5, 6)};
-  s.trajectory.waypoints = {{0, 0}, {60, 0}, {100, 0}, {100, 40}, {60, 42}, {20, 40}};
-  s.trajectory.speed = 2.0;
   return s;
 }
 
 Scene smoke_scene() {
   // smoke_field: a Jackal at 2 m/s crosses a dense smoke field (x 50..100 m) between buildings.
-  Scene s;
-  s.name = "smoke";
-  s.sensors = sensors_without_gps();
-  s.seed = 17;
-  s.duration = 64.0;
-  s.world.ground.size = Eigen::Vector2d(300.0, 200.0);
+  Scene s = gate_scene("smoke", 17, 64.0, {500.0, 200.0}, {{0, 0}, {150, 0}}, 2.0);
   s.world.boxes = {box(20, 15, 4, 30, 8, 8),  box(20, -15, 4, 30, 8, 8),  box(75, 16, 5, 40, 8, 10),
                    box(75, -16, 5, 40, 8, 10), box(135, 15, 4, 30, 8, 8), box(135, -15, 4, 30, 8, 8)};
   s.world.cylinders = {pole(60, 5, 0.4, 3), pole(90, -5, 0.4, 3)};
@@ -200,19 +206,12 @@ Scene smoke_scene() {
   smoke.extinction = 0.6;
   smoke.start = 0.0;
   s.world.smoke = {smoke};
-  s.trajectory.waypoints = {{0, 0}, {150, 0}};
-  s.trajectory.speed = 2.0;
   return s;
 }
 
 Scene tunnel_scene() {
   // A 120 m plain tunnel (no pillars, niches or lamps) between two stretches with buildings.
-  Scene s;
-  s.name = "tunnel";
-  s.sensors = sensors_without_gps();
-  s.seed = 23;
-  s.duration = 56.0;
-  s.world.ground.size = Eigen::Vector2d(500.0, 200.0);
+  Scene s = gate_scene("tunnel", 23, 56.0, {700.0, 200.0}, {{-10, 0}, {210, 0}}, 4.0);
   s.world.boxes = {box(5, 14, 4, 20, 8, 8),     box(15, -14, 3, 14, 6, 6),  box(30, 12, 5, 6, 6, 10),
                    box(185, 14, 4, 20, 8, 8),   box(175, -14, 3, 14, 6, 6), box(200, 10, 5, 6, 6, 10)};
   s.world.cylinders = {pole(25, -6, 0.3, 4), pole(170, 6, 0.3, 4), pole(190, -6, 0.3, 4)};
@@ -223,26 +222,18 @@ Scene tunnel_scene() {
   tunnel.height = 6.0;
   tunnel.feature = sim::TunnelFeature::kNone;
   s.world.tunnels = {tunnel};
-  s.trajectory.waypoints = {{-10, 0}, {210, 0}};
-  s.trajectory.speed = 4.0;
   return s;
 }
 
 Scene highway_scene() {
   // 1 km of straight road at 15 m/s with boxes every 25 m on alternating sides.
-  Scene s;
-  s.name = "highway";
-  s.sensors = sensors_without_gps();
-  s.seed = 31;
-  s.duration = 76.0;  // 2 s start, 6 s to 15 m/s, then 1 km and more
-  s.world.ground.size = Eigen::Vector2d(1300.0, 200.0);
+  // 76 s: 2 s start, 6 s to 15 m/s, then 1 km and more.
+  Scene s = gate_scene("highway", 31, 76.0, {2300.0, 200.0}, {{0, 0}, {1050, 0}}, 15.0);
   for (int i = 0; i < 44; ++i) {
     const double x = -20.0 + 25.0 * i;
     const double y = (i % 2 == 0 ? 1.0 : -1.0) * (10.0 + (i % 3));
     s.world.boxes.push_back(box(x, y, 3, 6, 4, 6, 15.0 * (i % 4)));
   }
-  s.trajectory.waypoints = {{0, 0}, {1050, 0}};
-  s.trajectory.speed = 15.0;
   s.trajectory.max_accel = 2.5;
   return s;
 }
@@ -253,15 +244,8 @@ Scene far_wall_scene() {
   // facing along it. A VLP-16 samples that wall along its rings, 1.7-2.8 m apart: no five scan
   // points of it make a plane, yet the truth (every return's normal) is well above 0.01 along
   // the road (fusion/degeneracy_evidence.hpp).
-  Scene s;
-  s.name = "far_wall";
-  s.sensors = sensors_without_gps();
-  s.seed = 41;
-  s.duration = 14.0;
-  s.world.ground.size = Eigen::Vector2d(400.0, 200.0);
+  Scene s = gate_scene("far_wall", 41, 14.0, {400.0, 200.0}, {{0, 0}, {30, 0}}, 3.0);
   s.world.boxes = {box(30, 14, 6, 100, 8, 12), box(30, -14, 6, 100, 8, 12), box(82, 0, 15, 4, 60, 30)};
-  s.trajectory.waypoints = {{0, 0}, {30, 0}};
-  s.trajectory.speed = 3.0;
   return s;
 }
 

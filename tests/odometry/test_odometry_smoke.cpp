@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include "gate_report.hpp"
-#include "switching.hpp"
 
 namespace afrlio::odometry_test {
 namespace {
@@ -28,22 +27,8 @@ TEST(SmokeScene, AfrlioBeatsLioAndRio) {
 
 TEST(SmokeScene, SwitchesWithTheDegradation) {
   const auto& af = result_of(results(), fusion::Method::kAfrlio);
-  const auto spans = degraded_spans(af.frames);
-  ASSERT_FALSE(spans.empty()) << "the simulator reports no sustained degradation";
-  for (const auto& s : spans) {
-    const auto in = first_in_mode(af.frames, s.onset - 0.5, fusion::Mode::kRadar);
-    ASSERT_TRUE(in.has_value());
-    const auto back = first_in_mode(af.frames, *in, fusion::Mode::kLidar);
-    std::printf("[smoke] degraded %.1f..%.1f s: radar mode from %.1f s (%+.2f s), LiDAR again at %s\n", s.onset,
-                s.recovery, *in, *in - s.onset, back ? std::to_string(*back).c_str() : "never");
-    EXPECT_LE(*in - s.onset, 0.5);
-    EXPECT_GE(*in - s.onset, -0.5);
-    if (s.recovery < af.frames.back().t - 2.0) {
-      ASSERT_TRUE(back.has_value());
-      EXPECT_LE(*back - s.recovery, 2.0);
-      EXPECT_GE(*back - s.recovery, -0.5);
-    }
-  }
+  std::vector<DegradedSpan> spans;
+  ASSERT_NO_FATAL_FAILURE(expect_switches_with_degradation("smoke", af, &spans));
   EXPECT_EQ(radar_entries(af.frames), static_cast<int>(spans.size()));
 }
 

@@ -8,8 +8,10 @@
 #include <iostream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include "tools/cli/commands.hpp"
+#include "tools/run/batch_summary.hpp"
 #include "tools/run/process_pool.hpp"
 #include "tools/scenario/loader.hpp"
 
@@ -50,6 +52,22 @@ void fill_batch_request(const BatchFlags& f, BatchRequest& r) {
   r.program = self_executable();
 }
 
+bool report_interrupted(const std::string& command, const BatchOutcome& batch,
+                        const std::filesystem::path& out) {
+  if (!batch.interrupted) return false;
+  std::cerr << "afrlio " << command << ": interrupted; the unfinished runs in " << out.string()
+            << " are marked INCOMPLETE: rerun the same command to resume\n";
+  return true;
+}
+
+int crash_status(const std::string& command, const BatchOutcome& batch) {
+  const GroupCounts c = count_runs(batch.runs);
+  if (c.crashed != c.runs) return kExitOk;
+  std::cerr << "afrlio " << command << ": every run crashed (first: " << batch.runs.front().reason
+            << ")\n";
+  return kExitFailure;
+}
+
 int run_batch_command(const std::string& command, const std::function<int()>& body) {
   try {
     return body();
@@ -63,6 +81,13 @@ int run_batch_command(const std::string& command, const std::function<int()>& bo
     std::cerr << "afrlio " << command << ": " << e.what() << "\n";
     return kExitFailure;
   }
+}
+
+void set_batch_callback(CLI::App& cmd, CommandResult& result, const std::string& command,
+                        std::function<int()> body) {
+  cmd.callback([&result, command, body = std::move(body)] {
+    result.exit_code = run_batch_command(command, body);
+  });
 }
 
 }  // namespace afrlio::tools

@@ -2,12 +2,15 @@
 // What `afrlio compare` and `afrlio montecarlo` share on the command line: the flags of a batch
 // (--jobs, --seed-base, --out, --duration, --no-render, --quiet), the request they fill, the
 // signals that interrupt it and the exit status of its errors (../shared/spec/cli.md).
+#include <filesystem>
 #include <functional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "tools/cli/commands.hpp"
 #include "tools/run/batch_setup.hpp"
+#include "tools/run/run_batch.hpp"
 
 namespace afrlio::tools {
 
@@ -28,9 +31,22 @@ void add_batch_flags(CLI::App& cmd, BatchFlags& flags, const std::string& out_he
 // stop flag set by SIGINT / SIGTERM (handlers installed here).
 void fill_batch_request(const BatchFlags& flags, BatchRequest& request);
 
+// True when the batch was interrupted, after one line on stderr: the unfinished runs in `out` are
+// marked INCOMPLETE and the same command resumes them. The command then exits kExitFailure.
+bool report_interrupted(const std::string& command, const BatchOutcome& batch,
+                        const std::filesystem::path& out);
+
+// kExitFailure, with the first run's reason on stderr, when every run of the batch crashed;
+// kExitOk otherwise.
+int crash_status(const std::string& command, const BatchOutcome& batch);
+
 // Runs `body` (which returns the exit status) and turns what it throws into the command's exit
 // status, with one line on stderr: a ScenarioError or std::invalid_argument is bad input (2),
 // anything else a failure (1).
 int run_batch_command(const std::string& command, const std::function<int()>& body);
+
+// Makes `cmd` run `body` through run_batch_command and put its exit status in `result`.
+void set_batch_callback(CLI::App& cmd, CommandResult& result, const std::string& command,
+                        std::function<int()> body);
 
 }  // namespace afrlio::tools

@@ -38,39 +38,27 @@ void register_compare(CLI::App& app, CommandResult& result) {
   cmd->add_option("--runs", args->runs, "Seeds per configuration (default 5)");
   add_batch_flags(*cmd, *args, "Output folder (default runs/<scenario>-compare)",
                   "Draw no images (runs and box plots)");
-  cmd->callback([args, &result] {
-    result.exit_code = run_batch_command("compare", [&args] {
-      CompareOptions opt;
-      fill_batch_request(*args, opt);
-      std::vector<std::string> images;
-      if (opt.render) images = {kMethodsPlot, kGpsPlot};
-      const CompareOutcome out = run_compare(opt, images);
-      if (out.batch.interrupted) {
-        std::cerr << "afrlio compare: interrupted; the unfinished runs in " << out.out.string()
-                  << " are marked INCOMPLETE: rerun the same command to resume\n";
-        return kExitFailure;
-      }
-      std::cout << out.markdown;
-      if (!opt.quiet)
-        std::cerr << "afrlio compare: " << out.batch.runs.size() << " runs ("
-                  << out.batch.skipped << " already complete) in "
-                  << std::lround(out.batch.wall_s) << " s with " << opt.jobs << " jobs; "
-                  << (out.out / "compare.md").string() << "\n";
-      int exit_code = kExitOk;
-      const GroupCounts c = count_runs(out.batch.runs);
-      if (c.crashed == c.runs) {
-        std::cerr << "afrlio compare: every run crashed (first: " << out.batch.runs.front().reason
-                  << ")\n";
-        exit_code = kExitFailure;
-      }
-      if (opt.render) {
-        render_box_plot(out.out / kMethodsPlot, out.header.scenario + ": APE RMSE per method",
-                        groups_of(out.batch.runs, method_table_configs(), false));
-        render_box_plot(out.out / kGpsPlot, out.header.scenario + ": APE RMSE per GPS policy",
-                        groups_of(out.batch.runs, gps_table_configs(), true));
-      }
-      return exit_code;
-    });
+  set_batch_callback(*cmd, result, "compare", [args] {
+    CompareOptions opt;
+    fill_batch_request(*args, opt);
+    std::vector<std::string> images;
+    if (opt.render) images = {kMethodsPlot, kGpsPlot};
+    const CompareOutcome out = run_compare(opt, images);
+    if (report_interrupted("compare", out.batch, out.out)) return kExitFailure;
+    std::cout << out.markdown;
+    if (!opt.quiet)
+      std::cerr << "afrlio compare: " << out.batch.runs.size() << " runs ("
+                << out.batch.skipped << " already complete) in "
+                << std::lround(out.batch.wall_s) << " s with " << opt.jobs << " jobs; "
+                << (out.out / "compare.md").string() << "\n";
+    const int exit_code = crash_status("compare", out.batch);
+    if (opt.render) {
+      render_box_plot(out.out / kMethodsPlot, out.header.scenario + ": APE RMSE per method",
+                      groups_of(out.batch.runs, method_table_configs(), false));
+      render_box_plot(out.out / kGpsPlot, out.header.scenario + ": APE RMSE per GPS policy",
+                      groups_of(out.batch.runs, gps_table_configs(), true));
+    }
+    return exit_code;
   });
 }
 

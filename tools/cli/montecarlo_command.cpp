@@ -29,49 +29,37 @@ void register_montecarlo(CLI::App& app, CommandResult& result) {
       ->check(CLI::IsMember({"adaptive", "threshold", "constant", "off"}));
   add_batch_flags(*cmd, *args, "Output folder (default runs/<scenario>-montecarlo-<method>-<gps>)",
                   "Draw no images (runs and box plot)");
-  cmd->callback([args, &result] {
-    result.exit_code = run_batch_command("montecarlo", [&args] {
-      MonteCarloOptions opt;
-      fill_batch_request(*args, opt);
-      opt.method = args->method;
-      opt.gps = args->gps;
-      const MonteCarloOutcome out = run_montecarlo(opt);
-      if (out.batch.interrupted) {
-        std::cerr << "afrlio montecarlo: interrupted; the unfinished runs in " << out.out.string()
-                  << " are marked INCOMPLETE: rerun the same command to resume\n";
-        return kExitFailure;
-      }
-      std::cout << montecarlo_markdown(out.summary);
-      const auto& t = out.summary["timing"];
-      if (!opt.quiet) {
-        auto num = [](const nlohmann::json& v) {
-          char buf[32];
-          std::snprintf(buf, sizeof buf, "%.2f", v.is_number() ? v.get<double>() : 0.0);
-          return v.is_number() ? std::string(buf) : std::string("n/a");
-        };
-        std::cerr << "afrlio montecarlo: " << t["runs_started"].dump() << " runs ("
-                  << t["runs_skipped"].dump() << " already complete) in " << num(t["wall_s"])
-                  << " s with " << opt.jobs << " jobs of " << t["threads_per_run"].dump()
-                  << " engine threads: " << num(t["runs_per_minute"]) << " runs/min, "
-                  << num(t["run_wall_s_mean"]) << " s wall and " << num(t["run_cpu_s_mean"])
-                  << " s CPU per run; " << (out.out / "summary.json").string() << "\n";
-      }
-      int exit_code = kExitOk;
-      const GroupCounts c = count_runs(out.batch.runs);
-      if (c.crashed == c.runs) {
-        std::cerr << "afrlio montecarlo: every run crashed (first: "
-                  << out.batch.runs.front().reason << ")\n";
-        exit_code = kExitFailure;
-      }
-      if (opt.render) {
-        const std::string label = opt.method + " / " + opt.gps;
-        render_box_plot(out.out / "ape_box.png",
-                        out.summary.value("scenario", "") + ": APE RMSE over " +
-                            std::to_string(c.runs) + " seeds",
-                        {{label, figure_values(out.batch.runs, "ape_rmse_m")}});
-      }
-      return exit_code;
-    });
+  set_batch_callback(*cmd, result, "montecarlo", [args] {
+    MonteCarloOptions opt;
+    fill_batch_request(*args, opt);
+    opt.method = args->method;
+    opt.gps = args->gps;
+    const MonteCarloOutcome out = run_montecarlo(opt);
+    if (report_interrupted("montecarlo", out.batch, out.out)) return kExitFailure;
+    std::cout << montecarlo_markdown(out.summary);
+    const auto& t = out.summary["timing"];
+    if (!opt.quiet) {
+      auto num = [](const nlohmann::json& v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.2f", v.is_number() ? v.get<double>() : 0.0);
+        return v.is_number() ? std::string(buf) : std::string("n/a");
+      };
+      std::cerr << "afrlio montecarlo: " << t["runs_started"].dump() << " runs ("
+                << t["runs_skipped"].dump() << " already complete) in " << num(t["wall_s"])
+                << " s with " << opt.jobs << " jobs of " << t["threads_per_run"].dump()
+                << " engine threads: " << num(t["runs_per_minute"]) << " runs/min, "
+                << num(t["run_wall_s_mean"]) << " s wall and " << num(t["run_cpu_s_mean"])
+                << " s CPU per run; " << (out.out / "summary.json").string() << "\n";
+    }
+    const int exit_code = crash_status("montecarlo", out.batch);
+    if (opt.render) {
+      const std::string label = opt.method + " / " + opt.gps;
+      render_box_plot(out.out / "ape_box.png",
+                      out.summary.value("scenario", "") + ": APE RMSE over " +
+                          std::to_string(out.batch.runs.size()) + " seeds",
+                      {{label, figure_values(out.batch.runs, "ape_rmse_m")}});
+    }
+    return exit_code;
   });
 }
 

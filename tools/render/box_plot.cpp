@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -27,12 +26,6 @@ double percentile(const std::vector<double>& sorted, double p) {
   const auto lo = static_cast<std::size_t>(std::floor(h));
   const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
   return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
-}
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
 }
 
 }  // namespace
@@ -153,7 +146,7 @@ Image draw_box_plot(Renderer& r, const std::string& title, const BoxGroups& grou
     v.size = 15.0;
     v.colour = palette::kText;
     v.v = VAlign::kMiddle;
-    c.text(fixed(s.median, 3), cx + half + 6.0, ymed, v);
+    c.text(format_fixed(s.median, 3), cx + half + 6.0, ymed, v);
   }
   c.clear_clip();
   for (std::size_t k = 0; k < groups.size(); ++k) {

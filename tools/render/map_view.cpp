@@ -70,4 +70,11 @@ std::vector<std::vector<Eigen::Vector2d>> clip_polyline(const std::vector<Eigen:
   return pieces;
 }
 
+std::vector<Eigen::Vector2d> to_pixels(const MapView& v, const std::vector<Eigen::Vector2d>& p_world) {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(p_world.size());
+  for (const auto& p : p_world) out.push_back(v.to_pixel(p));
+  return out;
+}
+
 }  // namespace afrlio::tools

@@ -29,6 +29,9 @@ struct MapView {
 // along one axis to the panel's aspect ratio, at least `min_extent_m` across.
 MapView fit_map_view(const Eigen::AlignedBox2d& content, const Rect& panel, double min_extent_m = 20.0);
 
+// Every point of `p_world` in image pixels.
+std::vector<Eigen::Vector2d> to_pixels(const MapView& view, const std::vector<Eigen::Vector2d>& p_world);
+
 // Cuts a polyline to the pieces inside `box` (Liang-Barsky on every segment).
 std::vector<std::vector<Eigen::Vector2d>> clip_polyline(const std::vector<Eigen::Vector2d>& points,
                                                         const Eigen::AlignedBox2d& box);

@@ -1,7 +1,6 @@
 #include "tools/render/map_world.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -15,19 +14,6 @@ namespace afrlio::tools {
 namespace {
 
 using Eigen::Vector2d;
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-std::vector<Vector2d> to_pixels(const MapView& v, const std::vector<Vector2d>& world) {
-  std::vector<Vector2d> out;
-  out.reserve(world.size());
-  for (const auto& p : world) out.push_back(v.to_pixel(p));
-  return out;
-}
 
 std::vector<Vector2d> rotated_rect(const Vector2d& centre, const Vector2d& size, double yaw_deg) {
   const Eigen::Rotation2Dd R(yaw_deg * M_PI / 180.0);
@@ -54,12 +40,12 @@ void draw_world_from_above(Canvas& c, const MapView& v, const sim::WorldConfig& 
     if (hi.x() - lo.x() > 90.0 && lo.y() - hi.y() > 40.0) {
       std::string when;
       if (s.start || s.end)
-        when = ", " + (s.start ? fixed(*s.start, 0) : std::string("0")) + "–" +
-               (s.end ? fixed(*s.end, 0) : std::string("end")) + " s";
+        when = ", " + (s.start ? format_fixed(*s.start, 0) : std::string("0")) + "–" +
+               (s.end ? format_fixed(*s.end, 0) : std::string("end")) + " s";
       TextStyle t = label;
       t.v = VAlign::kTop;
       t.colour = Rgba(40, 34, 60);
-      c.text("smoke " + fixed(s.extinction, 2) + "/m" + when, lo.x() + 5.0, hi.y() + 4.0, t);
+      c.text("smoke " + format_fixed(s.extinction, 2) + "/m" + when, lo.x() + 5.0, hi.y() + 4.0, t);
     }
   }
   for (const auto& b : w.boxes) {
@@ -68,14 +54,7 @@ void draw_world_from_above(Canvas& c, const MapView& v, const sim::WorldConfig& 
     c.stroke(px, 1.5, palette::kBuildingEdge, true);
   }
   for (const auto& m : w.meshes) {
-    sim::TriangleMesh mesh;
-    try {
-      mesh = sim::load_obj(m.file);
-    } catch (const std::exception& e) {
-      throw RenderInputError(std::string("scenario.yaml: mesh ") + e.what());
-    }
-    for (auto& p : mesh.vertices) p *= m.scale;  // as sim/scene.cpp places meshes
-    mesh.transform(sim::yaw_pose(m.position, m.yaw_deg));
+    const sim::TriangleMesh mesh = placed_mesh(m);
     std::vector<Vector2d> corners;
     corners.reserve(mesh.triangles.size() * 3);
     for (const auto& t : mesh.triangles)
@@ -105,7 +84,7 @@ void draw_world_from_above(Canvas& c, const MapView& v, const sim::WorldConfig& 
     tl.v = VAlign::kBottom;
     tl.colour = palette::kTunnelWall;
     if ((t.to - t.from).norm() * v.px_per_m > 80.0)
-      c.text("tunnel " + fixed((t.to - t.from).norm(), 0) + " m", mid.x(), mid.y() - 3.0, tl);
+      c.text("tunnel " + format_fixed((t.to - t.from).norm(), 0) + " m", mid.x(), mid.y() - 3.0, tl);
   }
   for (const auto& a : w.actors) {
     if (a.waypoints.empty()) continue;
@@ -118,6 +97,18 @@ void draw_world_from_above(Canvas& c, const MapView& v, const sim::WorldConfig& 
     }
     c.stroke(to_pixels(v, pts), 2.2, palette::kActorPath, false, Dash{10.0, 7.0});
   }
+}
+
+sim::TriangleMesh placed_mesh(const sim::MeshConfig& m) {
+  sim::TriangleMesh mesh;
+  try {
+    mesh = sim::load_obj(m.file);
+  } catch (const std::exception& e) {
+    throw RenderInputError(std::string("scenario.yaml: mesh ") + e.what());
+  }
+  for (auto& p : mesh.vertices) p *= m.scale;
+  mesh.transform(sim::yaw_pose(m.position, m.yaw_deg));
+  return mesh;
 }
 
 }  // namespace afrlio::tools

@@ -71,6 +71,12 @@ std::string format_number(double v, double step) {
   return buf;
 }
 
+std::string format_fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
 void draw_axes(Canvas& c, const Rect& a, const Scale& x, const Scale& y, const AxesStyle& st) {
   c.fill_rect(a.x0, a.y0, a.x1, a.y1, Rgba(255, 255, 255));
   const int nx = std::max(2, static_cast<int>(a.width() / 140.0));

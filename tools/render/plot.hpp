@@ -34,6 +34,8 @@ double nice_step(double lo, double hi, int target);
 std::vector<double> log_ticks(double lo, double hi);
 // A tick label with as many decimals as `step` needs ("0.25", "10", "1e-03" for log ticks).
 std::string format_number(double v, double step);
+// `v` with exactly `decimals` decimals ("%.*f"), for labels and titles.
+std::string format_fixed(double v, int decimals);
 
 struct AxesStyle {
   std::string x_label, y_label;

@@ -53,6 +53,27 @@ double finite_time(const CsvTable& t, std::size_t row, std::size_t col) {
   return v;
 }
 
+// The rows of a CSV file that must exist, sorted by their time (column "t", finite): `columns(t)`
+// looks the other columns up once and returns the function fill(r, row) that reads the rest of
+// row r into `row`.
+template <typename Row, typename Columns>
+std::vector<Row> read_stamped_rows(const std::filesystem::path& file, Columns columns) {
+  require_file(file);
+  const CsvTable t = CsvTable::read(file);
+  const std::size_t c_t = t.require("t");
+  const auto fill = columns(t);
+  std::vector<Row> rows;
+  rows.reserve(t.rows());
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    Row row;
+    row.t = finite_time(t, r, c_t);
+    fill(r, row);
+    rows.push_back(row);
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.t < b.t; });
+  return rows;
+}
+
 Trajectory read_trajectory(const std::filesystem::path& file) {
   require_file(file);
   try {
@@ -85,64 +106,47 @@ std::string policy_from_folder_name(const std::filesystem::path& rundir, const R
 }  // namespace
 
 std::vector<TimelineRow> read_timeline(const std::filesystem::path& file) {
-  require_file(file);
-  const CsvTable t = CsvTable::read(file);
-  const std::size_t c_t = t.require("t"), c_mode = t.require("mode"),
-                    c_deg = t.require("gt_lidar_degraded"), c_err = t.require("position_error"),
-                    c_lambda = t.require("gps_lambda"), c_weight = t.require("gps_weight"),
-                    c_class = t.require("gps_class");
-  std::vector<TimelineRow> rows;
-  rows.reserve(t.rows());
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    TimelineRow row;
-    row.t = finite_time(t, r, c_t);
-    const std::string& mode = t.cell(r, c_mode);
-    if (mode == "lidar") {
-      row.mode = OdometryMode::kLidar;
-    } else if (mode == "radar") {
-      row.mode = OdometryMode::kRadar;
-    } else {
-      t.fail(r, c_mode, "expected lidar or radar");
-    }
-    row.gt_lidar_degraded = parse_flag(t, r, c_deg);
-    row.position_error = t.number(r, c_err);
-    row.gps_lambda = t.number(r, c_lambda);
-    row.gps_weight = t.number(r, c_weight);
-    row.gps_class = parse_class(t, r, c_class);
-    rows.push_back(row);
-  }
+  const auto rows = read_stamped_rows<TimelineRow>(file, [](const CsvTable& t) {
+    const std::size_t c_mode = t.require("mode"), c_deg = t.require("gt_lidar_degraded"),
+                      c_err = t.require("position_error"), c_lambda = t.require("gps_lambda"),
+                      c_weight = t.require("gps_weight"), c_class = t.require("gps_class");
+    return [=, &t](std::size_t r, TimelineRow& row) {
+      const std::string& mode = t.cell(r, c_mode);
+      if (mode == "lidar") {
+        row.mode = OdometryMode::kLidar;
+      } else if (mode == "radar") {
+        row.mode = OdometryMode::kRadar;
+      } else {
+        t.fail(r, c_mode, "expected lidar or radar");
+      }
+      row.gt_lidar_degraded = parse_flag(t, r, c_deg);
+      row.position_error = t.number(r, c_err);
+      row.gps_lambda = t.number(r, c_lambda);
+      row.gps_weight = t.number(r, c_weight);
+      row.gps_class = parse_class(t, r, c_class);
+    };
+  });
   if (rows.empty()) throw RenderInputError(file.string() + " has a header but no frame");
-  std::stable_sort(rows.begin(), rows.end(),
-                   [](const TimelineRow& a, const TimelineRow& b) { return a.t < b.t; });
   return rows;
 }
 
 std::vector<GpsFixRecord> read_gps_csv(const std::filesystem::path& file) {
-  require_file(file);
-  const CsvTable t = CsvTable::read(file);
-  const std::size_t c_t = t.require("t"), c_x = t.require("x"), c_y = t.require("y"),
-                    c_z = t.require("z"), c_class = t.require("class"),
-                    c_weight = t.require("weight"), c_lambda = t.require("lambda"),
-                    c_out = t.require("outlier_gt");
-  std::vector<GpsFixRecord> fixes;
-  fixes.reserve(t.rows());
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    GpsFixRecord f;
-    f.t = finite_time(t, r, c_t);
-    f.p_world = {t.number(r, c_x), t.number(r, c_y), t.number(r, c_z)};
-    for (const std::size_t c : {c_x, c_y})
-      if (!std::isfinite(t.number(r, c))) t.fail(r, c, "a fix position must be finite");
-    f.gps_class = parse_class(t, r, c_class);
-    f.weight = t.number(r, c_weight);
-    if (std::isfinite(f.weight) && (f.weight < 0.0 || f.weight > 1.0))
-      t.fail(r, c_weight, "a weight must lie in [0, 1]");
-    f.lambda = t.number(r, c_lambda);
-    f.outlier_gt = parse_flag(t, r, c_out);
-    fixes.push_back(f);
-  }
-  std::stable_sort(fixes.begin(), fixes.end(),
-                   [](const GpsFixRecord& a, const GpsFixRecord& b) { return a.t < b.t; });
-  return fixes;
+  return read_stamped_rows<GpsFixRecord>(file, [](const CsvTable& t) {
+    const std::size_t c_x = t.require("x"), c_y = t.require("y"), c_z = t.require("z"),
+                      c_class = t.require("class"), c_weight = t.require("weight"),
+                      c_lambda = t.require("lambda"), c_out = t.require("outlier_gt");
+    return [=, &t](std::size_t r, GpsFixRecord& f) {
+      f.p_world = {t.number(r, c_x), t.number(r, c_y), t.number(r, c_z)};
+      for (const std::size_t c : {c_x, c_y})
+        if (!std::isfinite(t.number(r, c))) t.fail(r, c, "a fix position must be finite");
+      f.gps_class = parse_class(t, r, c_class);
+      f.weight = t.number(r, c_weight);
+      if (std::isfinite(f.weight) && (f.weight < 0.0 || f.weight > 1.0))
+        t.fail(r, c_weight, "a weight must lie in [0, 1]");
+      f.lambda = t.number(r, c_lambda);
+      f.outlier_gt = parse_flag(t, r, c_out);
+    };
+  });
 }
 
 RunSummary read_run_summary(const std::filesystem::path& file) {

@@ -9,9 +9,9 @@
 #include <Eigen/Eigenvalues>
 
 #include "sim/mesh.hpp"
-#include "sim/obj_loader.hpp"
 #include "sim/tunnel.hpp"
 #include "tools/render/canvas.hpp"
+#include "tools/render/map_world.hpp"
 #include "tools/render/palette.hpp"
 #include "tools/render/plot.hpp"
 
@@ -94,14 +94,7 @@ void world_geometry(const sim::WorldConfig& w, std::vector<Vector3f>& corners,
                                       c.height, 16),
              palette::kPole, corners, colours);
   for (const auto& m : w.meshes) {
-    sim::TriangleMesh mesh;
-    try {
-      mesh = sim::load_obj(m.file);
-    } catch (const std::exception& e) {
-      throw RenderInputError(std::string("scenario.yaml: mesh ") + e.what());
-    }
-    for (auto& v : mesh.vertices) v *= m.scale;
-    mesh.transform(sim::yaw_pose(m.position, m.yaw_deg));
+    const sim::TriangleMesh mesh = placed_mesh(m);
     add_mesh(mesh, palette::kBuilding, corners, colours);
   }
   for (const auto& t : w.tunnels) add_mesh(sim::build_tunnel(t).shell, palette::kTunnelRoof, corners, colours);

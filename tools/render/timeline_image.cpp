@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 #include <tuple>
 
+#include "tools/render/gps_class_colour.hpp"
 #include "tools/render/palette.hpp"
 
 namespace afrlio::tools {
@@ -16,12 +16,6 @@ using Eigen::Vector2d;
 
 constexpr Rgba kRadarBand = Rgba(palette::kEstimateRadar).with_alpha(50);
 constexpr Rgba kDegradedBand = Rgba(palette::kDegradedBand).with_alpha(70);
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 
 // One GNSS sample to plot: from gps.csv when the folder has it, else from the timeline's columns.
 struct GpsSample {
@@ -41,14 +35,15 @@ std::vector<GpsSample> gps_samples(const RunData& run) {
   return out;
 }
 
-Rgba class_colour(GpsClass c) {
-  switch (c) {
-    case GpsClass::kNormal: return palette::kGpsNormal;
-    case GpsClass::kUncertain: return palette::kGpsUncertain;
-    case GpsClass::kAbnormal: return palette::kGpsAbnormal;
-    case GpsClass::kNone: return palette::kGpsUnused;
-  }
-  return palette::kGpsUnused;
+// The median step between consecutive items' times t (the upper median), `fallback` for fewer
+// than two items.
+template <typename Stamped>
+double median_step(const std::vector<Stamped>& items, double fallback) {
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < items.size(); ++i) steps.push_back(items[i].t - items[i - 1].t);
+  if (steps.empty()) return fallback;
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+  return steps[steps.size() / 2];
 }
 
 // Intervals [t_i, t_i+1) of the rows for which `pred` holds, merged; the last row lasts one
@@ -57,13 +52,7 @@ template <typename Pred>
 std::vector<std::pair<double, double>> intervals(const std::vector<TimelineRow>& rows, Pred pred) {
   std::vector<std::pair<double, double>> out;
   if (rows.empty()) return out;
-  std::vector<double> dts;
-  for (std::size_t i = 1; i < rows.size(); ++i) dts.push_back(rows[i].t - rows[i - 1].t);
-  double period = 0.1;
-  if (!dts.empty()) {
-    std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2), dts.end());
-    period = dts[dts.size() / 2];
-  }
+  const double period = median_step(rows, 0.1);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (!pred(rows[i])) continue;
     const double t0 = rows[i].t, t1 = i + 1 < rows.size() ? rows[i + 1].t : rows[i].t + period;
@@ -169,7 +158,7 @@ Image draw_timeline_image(Renderer& r, const RunData& run, const RenderOptions& 
   TextStyle sub;
   sub.size = 18.0;
   sub.colour = palette::kMutedText;
-  c.text("APE " + (s.ape_rmse_m ? fixed(*s.ape_rmse_m, 3) + " m" : std::string("n/a")) + "  ·  " +
+  c.text("APE " + (s.ape_rmse_m ? format_fixed(*s.ape_rmse_m, 3) + " m" : std::string("n/a")) + "  ·  " +
              std::to_string(run.timeline.size()) + " frames" + (s.failed ? "  ·  FAILED" : ""),
          L.mode_strip.x0, 78.0, sub);
 
@@ -229,12 +218,12 @@ Image draw_timeline_image(Renderer& r, const RunData& run, const RenderOptions& 
       tl.size = 15.0;
       tl.colour = colour;
       tl.v = VAlign::kBottom;
-      c.text(std::string(name) + " = " + fixed(t, 2), a.x0 + 8.0, py - 3.0, tl);
+      c.text(std::string(name) + " = " + format_fixed(t, 2), a.x0 + 8.0, py - 3.0, tl);
     }
     std::size_t drawn = 0;
     for (const auto& g : gps) {
       if (!std::isfinite(g.lambda)) continue;
-      c.disc({L.time.to_px(g.t), y.to_px(std::clamp(g.lambda, lo, hi))}, 3.0, class_colour(g.cls));
+      c.disc({L.time.to_px(g.t), y.to_px(std::clamp(g.lambda, lo, hi))}, 3.0, gps_class_colour(g.cls));
       ++drawn;
     }
     c.clear_clip();
@@ -257,13 +246,7 @@ Image draw_timeline_image(Renderer& r, const RunData& run, const RenderOptions& 
     panel_title(c, a, "GNSS weight in the pose graph");
     c.clip(a.x0, a.y0, a.x1, a.y1);
     // Consecutive fixes joined by a thin line, broken over gaps (a tunnel: no fix).
-    std::vector<double> gaps;
-    for (std::size_t i = 1; i < gps.size(); ++i) gaps.push_back(gps[i].t - gps[i - 1].t);
-    double period = 1.0;
-    if (!gaps.empty()) {
-      std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(gaps.size() / 2), gaps.end());
-      period = gaps[gaps.size() / 2];
-    }
+    const double period = median_step(gps, 1.0);
     std::vector<Vector2d> line, points;
     std::vector<Rgba> colours;
     double last_t = -std::numeric_limits<double>::infinity();
@@ -275,7 +258,7 @@ Image draw_timeline_image(Renderer& r, const RunData& run, const RenderOptions& 
       }
       line.emplace_back(L.time.to_px(g.t), y.to_px(g.weight));
       points.push_back(line.back());
-      colours.push_back(class_colour(g.cls));
+      colours.push_back(gps_class_colour(g.cls));
       last_t = g.t;
     }
     if (line.size() >= 2) c.stroke(line, 1.2, Rgba(160, 160, 160));

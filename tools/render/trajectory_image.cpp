@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "tools/render/map_world.hpp"
+#include "tools/render/gps_class_colour.hpp"
 #include "tools/render/palette.hpp"
 
 namespace afrlio::tools {
@@ -16,30 +16,7 @@ using Eigen::Vector2d;
 constexpr double kTitleHeight = 100.0, kLegendWidth = 390.0;
 constexpr double kGroundTruthWidth = 8.0, kEstimateWidth = 3.5, kOdometryWidth = 1.8;
 
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
 Vector2d xy(const StampedPose& p) { return p.p_world_body.head<2>(); }
-
-std::vector<Vector2d> to_pixels(const MapView& v, const std::vector<Vector2d>& world) {
-  std::vector<Vector2d> out;
-  out.reserve(world.size());
-  for (const auto& p : world) out.push_back(v.to_pixel(p));
-  return out;
-}
-
-Rgba class_colour(GpsClass c) {
-  switch (c) {
-    case GpsClass::kNormal: return palette::kGpsNormal;
-    case GpsClass::kUncertain: return palette::kGpsUncertain;
-    case GpsClass::kAbnormal: return palette::kGpsAbnormal;
-    case GpsClass::kNone: return palette::kGpsUnused;
-  }
-  return palette::kGpsUnused;
-}
 
 Rgba mode_colour(OdometryMode m) {
   return m == OdometryMode::kRadar ? Rgba(palette::kEstimateRadar) : Rgba(palette::kEstimateLidar);
@@ -123,7 +100,7 @@ std::string title_of(const RunData& run) {
   std::string title = s.scenario.empty() ? run.scenario.name : s.scenario;
   title += "  ·  " + (s.method.empty() ? std::string("unknown method") : s.method);
   title += "  ·  GPS " + (s.gps_policy.empty() ? std::string("unknown") : s.gps_policy);
-  title += "  ·  APE " + (s.ape_rmse_m ? fixed(*s.ape_rmse_m, 3) + " m" : std::string("n/a"));
+  title += "  ·  APE " + (s.ape_rmse_m ? format_fixed(*s.ape_rmse_m, 3) + " m" : std::string("n/a"));
   return title;
 }
 
@@ -136,9 +113,9 @@ std::string subtitle_of(const RunData& run) {
   double length = 0.0;
   for (std::size_t i = 1; i < run.groundtruth.size(); ++i)
     length += (run.groundtruth[i].p_world_body - run.groundtruth[i - 1].p_world_body).norm();
-  add(fixed(s.distance_m.value_or(length), 1) + " m");
+  add(format_fixed(s.distance_m.value_or(length), 1) + " m");
   if (run.groundtruth.size() >= 2)
-    add(fixed(s.duration_s.value_or(run.groundtruth.back().t - run.groundtruth.front().t), 1) + " s");
+    add(format_fixed(s.duration_s.value_or(run.groundtruth.back().t - run.groundtruth.front().t), 1) + " s");
   add(run.estimate_aligned ? "estimate SE(3)-aligned to the ground truth, as for the APE"
                            : "estimate as written (no SE(3) alignment possible)");
   return sub;
@@ -194,12 +171,12 @@ void draw_side_panel(Canvas& c, const TrajectoryLayout& L, const RunData& run) {
     y += 1.55 * fs;
   };
   const RunSummary& s = run.summary;
-  line("APE RMSE: " + (s.ape_rmse_m ? fixed(*s.ape_rmse_m, 3) + " m" : std::string("n/a")));
+  line("APE RMSE: " + (s.ape_rmse_m ? format_fixed(*s.ape_rmse_m, 3) + " m" : std::string("n/a")));
   const auto drawn = [](bool aligned) { return aligned ? "SE(3)-aligned (APE)" : "as written"; };
   line(std::string("estimate drawn ") + drawn(run.estimate_aligned));
   if (!run.odometry.empty()) line(std::string("odometry drawn ") + drawn(run.odometry_aligned));
   const double share = run.estimate.empty() ? 0.0 : 100.0 * radar_frames / run.estimate.size();
-  line("radar mode: " + fixed(share, 1) + " % of frames, " + std::to_string(switches) + " switches");
+  line("radar mode: " + format_fixed(share, 1) + " % of frames, " + std::to_string(switches) + " switches");
   line("GNSS: " + std::to_string(run.gps.size()) + " fixes, " + std::to_string(rejected) + " rejected");
   line("GNSS outliers (simulator): " + std::to_string(outliers));
   if (s.failed) {
@@ -262,7 +239,7 @@ Image draw_trajectory_image(Renderer& r, const RunData& run, const RenderOptions
   // GNSS fixes under the trajectories (they scatter around the path); crosses on rejected ones.
   for (const auto& f : run.gps)
     c.disc(v.to_pixel(f.p_world.head<2>()), f.gps_class == GpsClass::kNone ? 3.0 : 4.2,
-           class_colour(f.gps_class));
+           gps_class_colour(f.gps_class));
   for (const auto& f : run.gps)
     if (f.rejected()) c.cross(v.to_pixel(f.p_world.head<2>()), 4.5, 1.8, palette::kGpsRejectedMark);
 

@@ -73,4 +73,11 @@ PreparedBatch prepare_batch(const BatchRequest& r, const std::string& default_su
   return p;
 }
 
+nlohmann::json batch_timing_json(const PreparedBatch& p, const BatchOutcome& outcome) {
+  return {{"wall_s", outcome.wall_s},
+          {"jobs", p.options.jobs},
+          {"threads_per_run", p.options.threads_per_run},
+          {"runs_skipped", outcome.skipped}};
+}
+
 }  // namespace afrlio::tools

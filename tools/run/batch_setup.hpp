@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "tools/run/run_batch.hpp"
 
 namespace afrlio::tools {
@@ -60,5 +62,9 @@ struct PreparedBatch {
 // request names none), in that order; throws like the functions above.
 PreparedBatch prepare_batch(const BatchRequest& request, const std::string& default_suffix,
                             const std::string& label);
+
+// What every batch command writes under "timing" in its JSON: {"wall_s", "jobs",
+// "threads_per_run", "runs_skipped"} of the batch run from `prepared`.
+nlohmann::json batch_timing_json(const PreparedBatch& prepared, const BatchOutcome& outcome);
 
 }  // namespace afrlio::tools

@@ -22,9 +22,7 @@ CompareOutcome run_compare(const CompareOptions& opt, const std::vector<std::str
 
   outcome.markdown = compare_markdown(outcome.header, outcome.batch.runs, images);
   outcome.json = compare_json(outcome.header, outcome.batch.runs);
-  outcome.json["timing"] = {{"wall_s", outcome.batch.wall_s}, {"jobs", opt.jobs},
-                            {"threads_per_run", p.options.threads_per_run},
-                            {"runs_skipped", outcome.batch.skipped}};
+  outcome.json["timing"] = batch_timing_json(p, outcome.batch);
   write_file_atomically(outcome.out / "compare.md", outcome.markdown);
   write_metrics_json(outcome.out / "compare.json", outcome.json);
   return outcome;

@@ -42,16 +42,12 @@ MonteCarloOutcome run_montecarlo(const MonteCarloOptions& opt) {
                       {"duration_s", sc.duration_s}};
   s.update(group_json(batch.runs));
   s["statistics"] = statistics_conventions();
-  s["timing"] = {{"wall_s", batch.wall_s},
-                 {"jobs", opt.jobs},
-                 {"threads_per_run", p.options.threads_per_run},
-                 {"runs_started", ran},
-                 {"runs_skipped", batch.skipped},
-                 {"run_wall_s_mean", ran ? finite_or_null(run_wall / double(ran)) : nullptr},
-                 {"run_cpu_s_mean", ran ? finite_or_null(run_cpu / double(ran)) : nullptr},
-                 {"runs_per_minute",
-                  ran && batch.wall_s > 0 ? finite_or_null(60.0 * double(ran) / batch.wall_s)
-                                          : nullptr}};
+  nlohmann::json& timing = s["timing"] = batch_timing_json(p, batch);
+  timing["runs_started"] = ran;
+  timing["run_wall_s_mean"] = ran ? finite_or_null(run_wall / double(ran)) : nullptr;
+  timing["run_cpu_s_mean"] = ran ? finite_or_null(run_cpu / double(ran)) : nullptr;
+  timing["runs_per_minute"] =
+      ran && batch.wall_s > 0 ? finite_or_null(60.0 * double(ran) / batch.wall_s) : nullptr;
   write_metrics_json(outcome.out / "summary.json", s);
   outcome.summary = s;
   return outcome;
