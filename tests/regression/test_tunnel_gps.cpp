@@ -100,7 +100,7 @@ TEST_F(TunnelGps, AdaptiveGatesTheOutliersAndKeepsTheInliers) {
   ASSERT_GT(g["outliers_gt"].get<int>(), 20) << "the portals gave no multipath";
   std::printf("[tunnel_gnss] adaptive outlier recall %.3f, inlier acceptance %.3f\n",
               g["outlier_recall"].get<double>(), g["inlier_acceptance"].get<double>());
-  // Measured: 1.000 and 0.914. Issue 7: at least 0.95 and 0.9.
+  // Measured: 1.000 and 0.921. Issue 7: at least 0.95 and 0.9.
   EXPECT_GE(g["outlier_recall"].get<double>(), 0.95);
   EXPECT_GE(g["inlier_acceptance"].get<double>(), 0.9);
 }
@@ -112,7 +112,7 @@ TEST_F(TunnelGps, PolicyOrderingAndTheTunnelFrontEnd) {
   const double lio = ape("lio_off");
   std::printf("[tunnel_gnss] APE off %.3f constant %.3f threshold %.3f adaptive %.3f, lio %.3f m\n",
               off, constant, threshold, adaptive, lio);
-  // Measured: off 0.761, constant 1.413, threshold 0.728, adaptive 0.722, lio (GPS off) 2.376 m.
+  // Measured: off 0.658, constant 1.475, threshold 0.632, adaptive 0.635, lio (GPS off) 2.376 m.
   EXPECT_GE(constant, 1.6 * off);          // constant: visibly corrupted by the outliers
   EXPECT_LE(adaptive, 0.6 * constant);
   EXPECT_LE(adaptive, 1.05 * threshold);   // never worse than threshold (equal here: see README)

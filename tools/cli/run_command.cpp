@@ -1,7 +1,9 @@
 #include <atomic>
 #include <csignal>
+#include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "tools/cli/commands.hpp"
@@ -62,10 +64,17 @@ void register_run(CLI::App& app, CommandResult& result) {
       }
       if (opt.render) render_run(out.folder);
       const auto& m = out.metrics;
+      // Numbers to the digits that mean something here; null stays null (metrics.json keeps all).
+      auto fixed = [](const nlohmann::json& v, int digits) {
+        if (!v.is_number()) return v.dump();
+        std::ostringstream os;
+        os << std::fixed << std::setprecision(digits) << v.get<double>();
+        return os.str();
+      };
       if (!opt.quiet)
-        std::cerr << "afrlio run: " << out.folder.string() << ": APE " << m["ape_rmse_m"].dump()
-                  << " m, RPE " << m["rpe_rmse_m"].dump() << " m, "
-                  << m["timing"]["realtime_factor"].dump() << " x real time\n";
+        std::cerr << "afrlio run: " << out.folder.string() << ": APE " << fixed(m["ape_rmse_m"], 3)
+                  << " m, RPE " << fixed(m["rpe_rmse_m"], 3) << " m, "
+                  << fixed(m["timing"]["realtime_factor"], 1) << " x real time\n";
       result.exit_code = kExitOk;
     } catch (const ScenarioError& e) {
       std::cerr << e.what() << "\n";
