@@ -227,8 +227,9 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
   // the updated pose (or the shadow pose of a frame judged degraded), in radar mode at the
   // filter's radar-inertial pose. The shadow pose of a degenerate scene drifts where the LiDAR
   // cannot see: on tunnel_gnss (GPS off) it tilted the submap, the switch back to LiDAR then
-  // pitched the filter by 6 mrad and the height drifted 1.3 m over the 200 m after the tunnel;
-  // at the filter's pose the pitch stays within 2.6 mrad and the APE is 0.66 m instead of 0.76.
+  // pitched the filter by 6 mrad (2.1 -> 8.5) and the height drifted 1.3 m over the 200 m after
+  // the tunnel; at the filter's pose the switch back moves the pitch by 0.5 mrad, the height
+  // drifts 0.5 m and the APE is 0.66 m instead of 0.76.
   const DegradationConfig& dc = config.degradation;
   const bool smoke_like = static_cast<int>(evidence.points) < dc.min_points ||
                           evidence.near_ratio > dc.max_near_ratio ||
