@@ -55,12 +55,34 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
   const double far2 = config.far_range * config.far_range;
   PointToPlaneConfig wide = config.scan_fit;
   wide.neighbours = std::max(config.wide_neighbours, 3);
-  Neighbours nb;
+  // A far point's wide search also answers its five-neighbour one: both searches are exact, so
+  // the five nearest within the scan radius are the first of the wide search's, the same points
+  // in the same order (ties go to the cell visited first either way; test_ieskf_voxel_map
+  // checks it), and one search replaces two for every far point whose five make no plane
+  // (the same scatter to the last bit: compared frame by frame on the odometry scenes).
+  const bool shared_search = config.wide_neighbours >= config.scan_fit.neighbours;
+  const double scan_d2 = config.scan_fit.max_neighbour_distance * config.scan_fit.max_neighbour_distance;
+  Neighbours nb, nb_wide;
+  bool have_wide = false;
   const std::size_t step = static_cast<std::size_t>(std::max(config.stride, 1));
   for (std::size_t i = 0; i < points_sensor.size(); i += step) {
     const Eigen::Vector3d& p = points_sensor[i];
     ++out.tested;
-    scan_map.knn(p, config.scan_fit.neighbours, config.scan_fit.max_neighbour_distance, nb);
+    const bool far = p.squaredNorm() >= far2;
+    have_wide = far && shared_search;
+    if (have_wide) {
+      wide.max_neighbour_distance = std::max(config.scan_fit.max_neighbour_distance, config.wide_angle * p.norm());
+      scan_map.knn(p, wide.neighbours, wide.max_neighbour_distance, nb_wide);
+      nb.count = 0;
+      for (int j = 0; j < nb_wide.count && j < config.scan_fit.neighbours; ++j) {
+        if (!(static_cast<double>(nb_wide.squared_distances[j]) <= scan_d2)) break;
+        nb.points[j] = nb_wide.points[j];
+        nb.squared_distances[j] = nb_wide.squared_distances[j];
+        nb.count = j + 1;
+      }
+    } else {
+      scan_map.knn(p, config.scan_fit.neighbours, config.scan_fit.max_neighbour_distance, nb);
+    }
     if (const auto f = LidarPlaneModel::fit(nb, config.scan_fit, config.min_planarity)) {
       const Eigen::Matrix3d nn = debiased_outer(*f, config.scan_fit);
       out.scatter.noalias() += weight(i) * nn;
@@ -68,11 +90,13 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
       ++out.scan_planes;
       continue;
     }
-    if (p.squaredNorm() < far2) continue;
+    if (!far) continue;
     if (config.wide_neighbours > 0) {
-      wide.max_neighbour_distance = std::max(config.scan_fit.max_neighbour_distance, config.wide_angle * p.norm());
-      scan_map.knn(p, wide.neighbours, wide.max_neighbour_distance, nb);
-      if (const auto f = LidarPlaneModel::fit(nb, wide, config.min_planarity)) {
+      if (!have_wide) {
+        wide.max_neighbour_distance = std::max(config.scan_fit.max_neighbour_distance, config.wide_angle * p.norm());
+        scan_map.knn(p, wide.neighbours, wide.max_neighbour_distance, nb_wide);
+      }
+      if (const auto f = LidarPlaneModel::fit(nb_wide, wide, config.min_planarity)) {
         out.scatter.noalias() += weight(i) * debiased_outer(*f, wide);
         ++out.wide_planes;
         continue;

@@ -41,6 +41,18 @@ void NormalEquations::add_pose_row(double r, const Eigen::Matrix<double, 1, 6>& 
   ++rows_;
 }
 
+void NormalEquations::add_information(const StateMatrix& information, const StateVector& gradient, int rows,
+                                      double cost) {
+  if (!information.allFinite() || !gradient.allFinite() || !std::isfinite(cost) || rows < 0) {
+    ++rejected_;
+    return;
+  }
+  info_ += information;
+  grad_ += gradient;
+  cost_ += cost;
+  rows_ += rows;
+}
+
 StateMatrix NormalEquations::information() const {
   StateMatrix out = info_;
   out.topLeftCorner<6, 6>() += pose_info_;

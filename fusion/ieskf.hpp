@@ -35,6 +35,10 @@ class NormalEquations {
   // A scalar residual whose Jacobian is non-zero only in the pose block [dtheta dp] (6 columns):
   // the point-to-plane case, accumulated in 6x6 without touching the rest.
   void add_pose_row(double r, const Eigen::Matrix<double, 1, 6>& J_r_pose, double inv_variance);
+  // `rows` residuals already reduced to their information H^T R^-1 H, gradient H^T R^-1 r and
+  // cost r^T R^-1 r (a model that transforms another's normal equations,
+  // fusion/well_conditioned_model.hpp). Skipped and counted in rejected() if not finite.
+  void add_information(const StateMatrix& information, const StateVector& gradient, int rows, double cost);
 
   // Total information H^T R^-1 H (18x18) and gradient H^T R^-1 r.
   StateMatrix information() const;

@@ -140,9 +140,30 @@ struct OdometryConfig {
   // the LiDAR sees little along the road but the smoke front, the truth counts the hidden walls
   // behind it) read 0.001-0.009 (a false switch), the scan-only one 0.01-0.02.
   bool degeneracy_keep_scan_only = true;
+  // A scan voxel weighs at most this many raw returns in the weighted scatter. A surface's
+  // returns per 0.5 m voxel grow as 1/range^2 (VLP-16: 0.2 deg azimuth, 2 deg rings: ~5 at 20 m,
+  // ~30 at 8 m, hundreds within 3 m), so one near surface outweighs the scene: on traffic
+  // (16.9-17.1 s) a truck overtaking alongside, outside the radar's view until it pulls ahead
+  // and so not removed as dynamic (15% of the returns within 2.5 m), made the road's direction
+  // read 0.006-0.009 against its lateral normals (the truth, counting static bodies only, 0.016)
+  // and caused a false radar spell (17.1-18.5 s); capped at 30 (surfaces within ~8 m weigh as at
+  // 8 m) it reads 0.010-0.012 and the tunnel and smoke switches are unchanged.
+  double degeneracy_max_returns = 30.0;
   // Add the fitted plane's own uncertainty (from its neighbour count and extent) to each
   // point-to-plane residual's variance (fusion/odometry_lidar_model.hpp).
   bool lidar_plane_uncertainty = true;
+  // afrlio in radar mode keeps the LiDAR's point-to-plane update restricted to its
+  // well-conditioned subspace (fusion/well_conditioned_model.hpp): translation directions whose
+  // normalised eigenvalue of the update's information is below lidar_subspace_min_eigenvalue are
+  // projected out (a tunnel's axis), the rest (lateral, vertical, attitude) still registers; the
+  // radar submap's residuals are projected off the same directions (they see the same walls,
+  // and their neighbourhood means lag behind the detections ahead), so the Doppler ego velocity
+  // alone observes the axis. tunnel_gnss (GPS off): APE 0.658 -> 0.032 m (lrio 0.576).
+  // Only while the degradation is geometric: a frame with the smoke signs (too few voxels, near
+  // returns, features or map matches below their thresholds; DegradationConfig) keeps the LiDAR
+  // out, and so do the next DegradationConfig::frames_to_recover frames after one.
+  bool radar_mode_lidar_subspace = true;
+  double lidar_subspace_min_eigenvalue = 0.01;
   RadarMatchConfig radar_match;
   // The Doppler ego velocity is used only if its innovation passes this chi-square gate
   // (3 dof, 99.9%) against the prediction; a frame dominated by moving targets fails it.
@@ -195,6 +216,8 @@ struct LidarFrameReport {
   double match_ratio = 0.0;              // matched / points_used
   double near_ratio = 0.0;               // points within DegradationConfig::near_range / points
   bool update_applied = false;           // the LiDAR update changed the filter
+  // Translation directions projected out of the update (OdometryConfig::radar_mode_lidar_subspace).
+  int degenerate_directions = 0;
 };
 
 // The front end's estimate at one frame.

@@ -29,6 +29,7 @@
 #include "fusion/radar_tracks.hpp"
 #include "fusion/submap_radar_model.hpp"
 #include "fusion/voxel_map.hpp"
+#include "fusion/well_conditioned_model.hpp"
 
 namespace afrlio::fusion {
 
@@ -118,6 +119,12 @@ struct Odometry::Impl {
   double last_lidar_t;
   double last_radar_t;
   int doppler_rejected_in_row = 0;  // consecutive ego velocities failing the gate
+  // LiDAR frames since the last smoke-like one (OdometryConfig::radar_mode_lidar_subspace).
+  int frames_since_smoke_like = 1 << 20;
+  // The translation directions the last LiDAR update committed in radar mode found degenerate
+  // (world frame) and its stamp: the radar submap's residuals are projected off them too.
+  DegenerateDirections scene_degenerate;
+  double scene_degenerate_t = -1e300;
 
   // Buffers reused from frame to frame.
   sensors::LidarScan gated;          // finite, in-range points with their input index

@@ -153,10 +153,21 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
   evidence.match_ratio = 1.0;  // nothing to test against yet: healthy
   evidence.min_normalized_eigenvalue = 1.0;
   std::optional<Ieskf> trial;
+  DegenerateDirections lidar_degenerate;
+  const bool afrlio = config.method == Method::kAfrlio;
+  // In radar mode the trial is the LiDAR update restricted to its well-conditioned subspace.
+  const bool subspace_trial = afrlio && mode == Mode::kRadar && config.radar_mode_lidar_subspace;
   if (map_ready && !scan_ds.empty()) {
     lidar_model.set_scan(scan_ds, extrinsics.T_body_lidar);
     trial.emplace(*filter);
-    trial->update(lidar_model);
+    if (subspace_trial) {
+      WellConditionedModel well_conditioned(lidar_model, config.lidar_subspace_min_eigenvalue);
+      trial->update(well_conditioned);
+      lidar_degenerate = well_conditioned.degenerate();
+      report.degenerate_directions = lidar_degenerate.count;
+    } else {
+      trial->update(lidar_model);
+    }
     report.matched = lidar_model.matched();
     report.match_ratio = double(report.matched) / double(scan_ds.size());
     if (config.degeneracy_from_scan) {
@@ -175,6 +186,7 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
       degeneracy.use_map = config.degeneracy_map_assist;
       degeneracy.map_fit = config.point_to_plane;
       degeneracy.stride = config.degeneracy_stride;
+      degeneracy.max_weight = config.degeneracy_max_returns;
       const NavState& x = trial->state();
       Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
       T_world_body.linear() = x.R_world_body;
@@ -213,12 +225,29 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
     ++counters.switches;
   }
 
-  // afrlio trusts only healthy frames; lio and lrio use every scan (FAST-LIO2's behaviour).
-  const bool afrlio = config.method == Method::kAfrlio;
-  const bool commit = trial && lidar_updates() && (!afrlio || !verdict.frame_degraded);
+  const DegradationConfig& dc = config.degradation;
+  const bool smoke_like = static_cast<int>(evidence.points) < dc.min_points ||
+                          evidence.near_ratio > dc.max_near_ratio ||
+                          evidence.feature_ratio < dc.min_feature_ratio ||
+                          evidence.match_ratio < dc.min_match_ratio;
+  frames_since_smoke_like = smoke_like ? 0 : std::min(frames_since_smoke_like + 1, 1 << 20);
+
+  // afrlio trusts only healthy frames in LiDAR mode; lio and lrio use every scan (FAST-LIO2's
+  // behaviour). In radar mode afrlio commits the well-conditioned part of the LiDAR update while
+  // the degradation is geometric alone (no smoke sign in this frame or the frames_to_recover
+  // before it: a LiDAR seeing backscatter stays out).
+  const bool healthy_commit = lidar_updates() && (!afrlio || !verdict.frame_degraded);
+  const bool subspace_commit = subspace_trial && mode == Mode::kRadar && frames_since_smoke_like > dc.frames_to_recover;
+  const bool commit = trial && (healthy_commit || subspace_commit);
   if (commit) {
     *filter = *trial;
     report.update_applied = true;
+  }
+  if (subspace_commit && commit) {
+    scene_degenerate = lidar_degenerate;
+    scene_degenerate_t = gated.t_end;
+  } else {
+    scene_degenerate = DegenerateDirections{};
   }
 
   // Map: lio/lrio insert every scan at the updated pose. afrlio inserts scans that are not
@@ -230,13 +259,13 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
   // pitched the filter by 6 mrad (2.1 -> 8.5) and the height drifted 1.3 m over the 200 m after
   // the tunnel; at the filter's pose the switch back moves the pitch by 0.5 mrad, the height
   // drifts 0.5 m and the APE is 0.66 m instead of 0.76.
-  const DegradationConfig& dc = config.degradation;
-  const bool smoke_like = static_cast<int>(evidence.points) < dc.min_points ||
-                          evidence.near_ratio > dc.max_near_ratio ||
-                          evidence.feature_ratio < dc.min_feature_ratio ||
-                          evidence.match_ratio < dc.min_match_ratio;
+  // Nor the frames_to_recover scans after a smoke-like one: the smoke's tail still returns
+  // backscatter below the thresholds (demo, 38.0-38.3 s: 31-45% near returns), which, mapped,
+  // pulled the LiDAR registration after the switch back along the road (+0.66 m in 3.5 s,
+  // +0.24 m without them; the front end's probe).
   if (scan_ds.empty()) return;
-  if (!map_ready || !afrlio || !smoke_like) {
+  const bool smoke_tail = frames_since_smoke_like <= dc.frames_to_recover;  // smoke_like included
+  if (!map_ready || !afrlio || !smoke_tail) {
     const bool radar_mode = afrlio && mode == Mode::kRadar;
     insert_lidar(commit || !trial || radar_mode ? filter->state() : trial->state());
   }

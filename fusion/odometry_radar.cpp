@@ -7,6 +7,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -18,6 +19,8 @@ namespace {
 
 // Below this many radar-map points the frame's geometry is not matched (Doppler only).
 constexpr std::size_t kMinRadarMapPoints = 30;
+// The LiDAR's degenerate directions apply to radar frames up to this long after its scan (s).
+constexpr double kMaxDegenerateAge = 0.3;
 
 bool finite_point(const sensors::RadarPoint& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.doppler) &&
@@ -153,9 +156,19 @@ void Odometry::Impl::process_radar(const sensors::RadarScan& scan, RadarFrameRep
 
   if (radar_updates()) {
     std::array<MeasurementModel*, 2> models{nullptr, nullptr};
+    // The radar submap sees the geometry the LiDAR found degenerate (a tunnel's walls): its
+    // residuals carry no information along the axis either, only the frontier bias of the
+    // neighbourhood means (the map lies behind the detections ahead: it dragged the axial
+    // position back by 1.4 m over tunnel_gnss's 400 m), so they are projected off the LiDAR's
+    // degenerate directions and the Doppler ego velocity alone observes them
+    // (OdometryConfig::radar_mode_lidar_subspace).
+    std::optional<WellConditionedModel> radar_well_conditioned;
     if (radar_map.size() >= kMinRadarMapPoints && !radar_static.empty()) {
       radar_model.set_scan(radar_static, extrinsics.T_body_radar);
       models[0] = &radar_model;
+      const bool project = config.method == Method::kAfrlio && mode == Mode::kRadar &&
+                           scene_degenerate.count > 0 && scan.t - scene_degenerate_t <= kMaxDegenerateAge;
+      if (project) models[0] = &radar_well_conditioned.emplace(radar_model, scene_degenerate);
     }
     doppler.clear();
     if (frame.ego.valid()) {

@@ -15,12 +15,20 @@ std::optional<NeighbourPca> neighbour_pca(const Neighbours& neighbours) {
   NeighbourPca pca;
   for (int i = 0; i < n; ++i) pca.centroid += neighbours.points[i].cast<double>();
   pca.centroid /= n;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  // The lower triangle only (what the solver reads), mirrored: the same sums as d d^T's.
+  double c00 = 0.0, c10 = 0.0, c20 = 0.0, c11 = 0.0, c21 = 0.0, c22 = 0.0;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d d = neighbours.points[i].cast<double>() - pca.centroid;
-    cov.noalias() += d * d.transpose();
+    c00 += d.x() * d.x();
+    c10 += d.y() * d.x();
+    c20 += d.z() * d.x();
+    c11 += d.y() * d.y();
+    c21 += d.z() * d.y();
+    c22 += d.z() * d.z();
   }
-  cov /= n;
+  const double dn = n;
+  Eigen::Matrix3d cov;
+  cov << c00 / dn, c10 / dn, c20 / dn, c10 / dn, c11 / dn, c21 / dn, c20 / dn, c21 / dn, c22 / dn;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(cov);  // eigenvalues ascending
   if (eig.info() != Eigen::Success) return std::nullopt;

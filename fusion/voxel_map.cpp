@@ -11,18 +11,37 @@ namespace {
 
 int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-// Inserts (p, d2) into the sorted first `count` entries of out, keeping at most k.
-void insert_sorted(Neighbours& out, int k, const Eigen::Vector3f& p, float d2) {
-  int i = std::min(out.count, k - 1);
-  if (out.count < k) ++out.count;
-  while (i > 0 && out.squared_distances[i - 1] > d2) {
-    out.squared_distances[i] = out.squared_distances[i - 1];
-    out.points[i] = out.points[i - 1];
-    --i;
+// The cells a kNN search visits first, per side of its cell's centre the query is on (bit i of
+// the index: +1 along axis i, else -1): the 2x2x2 block of the query's cell and its neighbours
+// on that side (block), then the other 19 cells of ring 1 in (dx, dy, dz) lexicographic order.
+struct RingOneOrder {
+  std::array<std::array<std::int8_t, 3>, 8> block{};
+  std::array<std::array<std::int8_t, 3>, 19> rest{};
+};
+constexpr std::array<RingOneOrder, 8> make_ring_one_orders() {
+  std::array<RingOneOrder, 8> orders{};
+  for (int c = 0; c < 8; ++c) {
+    const int side[3] = {(c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1};
+    for (int m = 0; m < 8; ++m) {
+      for (int i = 0; i < 3; ++i) orders[c].block[m][i] = static_cast<std::int8_t>((m >> i) & 1 ? side[i] : 0);
+    }
+    int n = 0;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int d[3] = {dx, dy, dz};
+          bool in_block = true;
+          for (int i = 0; i < 3; ++i) in_block = in_block && (d[i] == 0 || d[i] == side[i]);
+          if (in_block) continue;
+          for (int i = 0; i < 3; ++i) orders[c].rest[n][i] = static_cast<std::int8_t>(d[i]);
+          ++n;
+        }
+      }
+    }
   }
-  out.squared_distances[i] = d2;
-  out.points[i] = p;
+  return orders;
 }
+constexpr std::array<RingOneOrder, 8> kRingOneOrders = make_ring_one_orders();
 
 }  // namespace
 
@@ -157,12 +176,31 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
     const double d = std::max({cell_lo - query[axis], query[axis] - (cell_lo + cell_size_), 0.0});
     return d * d;
   };
+  // Offsets -1..1 now; the rest once ring 2 is reached (most searches end at ring 1).
   std::array<std::array<double, 2 * kTabled + 1>, 3> table;
   for (int i = 0; i < 3; ++i) {
-    for (int o = -kTabled; o <= kTabled; ++o) table[i][o + kTabled] = slab2(i, o);
+    for (int o = -1; o <= 1; ++o) table[i][o + kTabled] = slab2(i, o);
   }
   auto ax = [&](int axis, int o) { return std::abs(o) <= kTabled ? table[axis][o + kTabled] : slab2(axis, o); };
+  const double* t0 = table[0].data() + kTabled;  // t0[o]: axis 0 at offset o, |o| <= kTabled
+  const double* t1 = table[1].data() + kTabled;
+  const double* t2 = table[2].data() + kTabled;
 
+  // The found points, sorted: squared distances in out, the points by address until the end.
+  std::array<const Eigen::Vector3f*, Neighbours::kMax> found;
+  auto& sd = out.squared_distances;
+  // Inserts (p, d2) after the entries not farther, keeping at most k (ties: first found first).
+  auto insert_sorted = [&](const Eigen::Vector3f* p, float d2) {
+    int i = std::min(out.count, k - 1);
+    if (out.count < k) ++out.count;
+    while (i > 0 && sd[i - 1] > d2) {
+      sd[i] = sd[i - 1];
+      found[i] = found[i - 1];
+      --i;
+    }
+    sd[i] = d2;
+    found[i] = p;
+  };
   // Visits the cell at offset (dx, dy, dz), given that its box distance is within the bound.
   auto visit = [&](int dx, int dy, int dz) {
     const std::uint64_t key = VoxelKey::pack(*centre_cell + Eigen::Vector3i(dx, dy, dz));
@@ -172,28 +210,39 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
     const Eigen::Vector3f* base = &pool_[static_cast<std::size_t>(ref->slot) * capacity_];
     for (std::uint32_t i = 0; i < ref->count; ++i) {
       const float d2 = (base[i] - qf).squaredNorm();
-      if (d2 <= bound && (out.count < k || d2 < out.squared_distances[k - 1])) {
-        insert_sorted(out, k, base[i], d2);
-        if (out.count == k) bound = out.squared_distances[k - 1];
+      if (d2 <= bound && (out.count < k || d2 < sd[k - 1])) {
+        insert_sorted(base + i, d2);
+        if (out.count == k) bound = sd[k - 1];
       }
     }
   };
-  auto within = [&](int dx, int dy, int dz) { return ax(0, dx) + ax(1, dy) + ax(2, dz) <= bound; };
 
   // The query's own cell and the 7 neighbours on its side of the cell centre first: they hold
   // the nearest points, so the box test prunes most of the remaining ring-1 cells unlooked-up.
-  Eigen::Vector3i side;
-  for (int i = 0; i < 3; ++i) side[i] = query[i] - lo[i] >= 0.5 * cell_size_ ? 1 : -1;
-  for (int m = 0; m < 8; ++m) {
-    const int dx = (m & 1) ? side.x() : 0, dy = (m & 2) ? side.y() : 0, dz = (m & 4) ? side.z() : 0;
-    if (within(dx, dy, dz)) visit(dx, dy, dz);
+  // Then the rest of ring 1 (the general ring loop's order; its slab and row tests only skip
+  // cells whose box test fails, the axis terms being non-negative).
+  int side_index = 0;
+  for (int i = 0; i < 3; ++i) side_index |= query[i] - lo[i] >= 0.5 * cell_size_ ? (1 << i) : 0;
+  const RingOneOrder& order = kRingOneOrders[side_index];
+  for (const auto& d : order.block) {
+    if (t0[d[0]] + t1[d[1]] + t2[d[2]] <= bound) visit(d[0], d[1], d[2]);
   }
-  auto in_block = [&](int dx, int dy, int dz) {
-    return (dx == 0 || dx == side.x()) && (dy == 0 || dy == side.y()) && (dz == 0 || dz == side.z());
-  };
-  for (int s = 1;; ++s) {
+  if (gap * gap <= bound) {
+    for (const auto& d : order.rest) {
+      if (t0[d[0]] + t1[d[1]] + t2[d[2]] <= bound) visit(d[0], d[1], d[2]);
+    }
+  }
+  for (int s = 2;; ++s) {
     const double ring_min = (s - 1) * cell_size_ + gap;
     if (ring_min * ring_min > bound) break;
+    if (s == 2) {
+      for (int i = 0; i < 3; ++i) {
+        for (int o = 2; o <= kTabled; ++o) {
+          table[i][kTabled + o] = slab2(i, o);
+          table[i][kTabled - o] = slab2(i, -o);
+        }
+      }
+    }
     for (int dx = -s; dx <= s; ++dx) {
       if (ax(0, dx) > bound) continue;  // the whole slab is out of reach
       for (int dy = -s; dy <= s; ++dy) {
@@ -201,12 +250,12 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
         const bool on_shell = std::abs(dx) == s || std::abs(dy) == s;
         const int step = on_shell ? 1 : 2 * s;
         for (int dz = -s; dz <= s; dz += step) {
-          if (s == 1 && in_block(dx, dy, dz)) continue;
-          if (within(dx, dy, dz)) visit(dx, dy, dz);
+          if (ax(0, dx) + ax(1, dy) + ax(2, dz) <= bound) visit(dx, dy, dz);
         }
       }
     }
   }
+  for (int i = 0; i < out.count; ++i) out.points[i] = *found[i];
 }
 
 std::size_t VoxelMap::remove_outside(const Eigen::Vector3d& center, double half_extent) {

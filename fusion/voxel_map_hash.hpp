@@ -20,8 +20,13 @@ struct VoxelKey {
   static std::optional<Eigen::Vector3i> coords(const Eigen::Vector3d& p, double inv_size) {
     Eigen::Vector3i c;
     for (int i = 0; i < 3; ++i) {
-      const double v = std::floor(p[i] * inv_size);
-      if (!(std::abs(v) < static_cast<double>(kLimit))) return std::nullopt;  // also NaN
+      // std::floor without SSE4.1 is a library call, and this runs for every scan point and
+      // every kNN query: truncation, one down for a negative non-integer (exact below 2^52).
+      const double x = p[i] * inv_size;
+      if (!(std::abs(x) < 4503599627370496.0)) return std::nullopt;  // 2^52; also NaN
+      double v = static_cast<double>(static_cast<std::int64_t>(x));
+      if (v > x) v -= 1.0;
+      if (!(std::abs(v) < static_cast<double>(kLimit))) return std::nullopt;
       c[i] = static_cast<int>(v);
     }
     return c;

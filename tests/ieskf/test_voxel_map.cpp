@@ -1,6 +1,7 @@
 // The incremental voxel map: downsampling, exact kNN against brute force, deletion outside the
 // local region, bounded memory over a 1 km drive.
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <cmath>
 #include <random>
@@ -99,6 +100,70 @@ TEST(VoxelMap, KnnMatchesBruteForce) {
         }
       }
     }
+  }
+}
+
+// The degeneracy evidence takes a far point's five-neighbour search from its wide one
+// (fusion/degeneracy_evidence.cpp): the k nearest within r must be, bit for bit and in order,
+// the first of the 16 nearest within a larger radius, whatever the cell size.
+TEST(VoxelMap, KnnIsThePrefixOfAWiderSearch) {
+  sensors::Rng rng(14);
+  for (int leaves : {1, 2, 4}) {
+    VoxelMapConfig cfg;
+    cfg.leaf_size = 0.5;
+    cfg.leaves_per_cell = leaves;
+    VoxelMap map(cfg);
+    const test::Scene scene = test::make_street(60.0, rng);
+    auto scan = test::scan(scene, test::street_pose(0.0), rng, 0.02, 1800);
+    map.insert(scan);
+    Neighbours narrow, wide;
+    int compared = 0;
+    for (const Eigen::Vector3d& q : scan) {
+      const double r = std::sqrt(5.0);
+      map.knn(q, 5, r, narrow);
+      map.knn(q, 16, std::max(r, 0.06 * q.norm()), wide);
+      int expected = 0;
+      while (expected < std::min(wide.count, 5) && wide.squared_distances[expected] <= r * r) ++expected;
+      ASSERT_EQ(narrow.count, expected);
+      for (int i = 0; i < narrow.count; ++i) {
+        ASSERT_EQ(narrow.squared_distances[i], wide.squared_distances[i]);
+        ASSERT_EQ(narrow.points[i], wide.points[i]);
+      }
+      compared += narrow.count;
+    }
+    EXPECT_GT(compared, 1000);
+  }
+}
+
+// VoxelKey::coords floors without std::floor: it must agree with it everywhere, at integers,
+// just below them, at -0, far out, and reject what cannot be packed.
+TEST(VoxelKey, CoordsAreTheFloor) {
+  const double inv = 2.0;  // 0.5 m voxels
+  std::vector<double> xs = {0.0, -0.0, 0.25, -0.25, 0.5, -0.5, 1.0, -1.0, 1e-300, -1e-300, 7.75, -7.75};
+  for (double v : {1.0, 3.0, 1000.0, 123456.5}) {
+    xs.push_back(std::nextafter(v, 0.0));
+    xs.push_back(-std::nextafter(v, 0.0));
+    xs.push_back(std::nextafter(v, 2.0 * v));
+    xs.push_back(-std::nextafter(v, 2.0 * v));
+  }
+  sensors::Rng rng(15);
+  std::uniform_real_distribution<double> u(-4e5, 4e5);
+  for (int i = 0; i < 20000; ++i) xs.push_back(u(rng));
+  const double limit = static_cast<double>(VoxelKey::kLimit);
+  for (double x : xs) {
+    const auto c = VoxelKey::coords(Eigen::Vector3d(x, -x, 0.5 * x), inv);
+    const double f[3] = {std::floor(x * inv), std::floor(-x * inv), std::floor(0.5 * x * inv)};
+    ASSERT_TRUE(c.has_value()) << x;
+    for (int i = 0; i < 3; ++i) ASSERT_EQ((*c)[i], static_cast<int>(f[i])) << x;
+  }
+  // The packable range ends at |floor| < 2^20 - 1.
+  EXPECT_TRUE(VoxelKey::coords(Eigen::Vector3d(0.5 * (limit - 1.0), 0.0, 0.0), inv).has_value());
+  EXPECT_FALSE(VoxelKey::coords(Eigen::Vector3d(0.5 * limit, 0.0, 0.0), inv).has_value());
+  EXPECT_FALSE(VoxelKey::coords(Eigen::Vector3d(-0.5 * limit - 0.25, 0.0, 0.0), inv).has_value());
+  EXPECT_TRUE(VoxelKey::coords(Eigen::Vector3d(-0.5 * limit + 0.75, 0.0, 0.0), inv).has_value());
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double bad : {std::nan(""), inf, -inf, 1e300, -1e300}) {
+    EXPECT_FALSE(VoxelKey::coords(Eigen::Vector3d(0.0, bad, 0.0), inv).has_value()) << bad;
   }
 }
 

@@ -35,3 +35,7 @@ afrlio_add_benchmark(NAME bench_odometry SOURCES bench_odometry.cpp LIBS afrlio_
 # Issue 6: far walls alone along the road are no degeneracy (fusion/degeneracy_evidence.hpp).
 afrlio_add_test(NAME test_odometry_far_walls SOURCES test_odometry_far_walls.cpp
   LIBS afrlio_odometry_harness LABELS scenario TIMEOUT 600)
+
+# The LiDAR update restricted to its well-conditioned subspace (radar mode in a tunnel).
+afrlio_add_test(NAME test_odometry_well_conditioned SOURCES test_well_conditioned_model.cpp
+  LIBS afrlio_fusion afrlio_sensors)

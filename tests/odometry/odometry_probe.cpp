@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
       options.config.degeneracy_map_assist = false;
     }
     else if (a == "--deg-map-assist") options.config.degeneracy_map_assist = true;
+    else if (a == "--no-keep-scan-only") options.config.degeneracy_keep_scan_only = false;
+    else if (a.rfind("--deg-max-returns=", 0) == 0) options.config.degeneracy_max_returns = std::stod(a.substr(18));
     else if (a == "--deg-unweighted") options.config.degeneracy_weight_by_returns = false;
     else if (a.rfind("--deg-wide=", 0) == 0) options.config.degeneracy_wide_neighbours = std::stoi(a.substr(11));
     else if (a.rfind("--recover=", 0) == 0) options.config.degradation.frames_to_recover = std::stoi(a.substr(10));

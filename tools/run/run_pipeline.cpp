@@ -62,18 +62,20 @@ void copy_scenario(const std::filesystem::path& from, const std::filesystem::pat
 
 // The covariance of the odometry increment between two frames, [dtheta; dp]. A LiDAR-inertial
 // filter's absolute covariance hardly grows, so Sigma_cur - Sigma_prev understates how much an
-// increment drifts (measured on tunnel_gnss: absolute sigma 1-20 mm while the estimate drifted
-// metres). A drift model per metre travelled is its floor: sigma_p = 2 mm + 0.2% of the distance,
-// sigma_theta = 0.1 mrad + 0.1 mrad per metre, per axis; the larger of the two is kept. Measured
-// on tunnel_gnss (GPS off: 0.72 m final error over 760 m, about 0.1%), and chosen there: with the
-// looser 1% and 1 mrad/m the graph turned the poses by 2-3 deg (pitch too, which gravity pins) to
-// fit the fixes after the tunnel, and the adaptive APE was 1.9 m instead of 0.6 m.
+// increment drifts. A drift model per metre travelled is its floor: sigma_p = 0.2 mm + 0.02% of
+// the distance, sigma_theta = 0.01 mrad + 0.01 mrad per metre, per axis; the larger of the two is
+// kept. Sized on tunnel_gnss, GPS off: the front end ends 0.07 m off after 760 m (0.01%; the
+// radar mode keeps the LiDAR's well-conditioned directions since session 6). Ten times looser
+// (the floor sized for the 0.1% drift before) let the fixes' own 1-1.5 m biases into the window:
+// adaptive 0.063 m against 0.032 m GPS off; at this floor 0.020 m (campus_static 0.088 m,
+// highway_tunnel 0.152 m, demo 0.109 m). Much looser still (1% and 1 mrad/m) the graph turned the
+// poses by 2-3 deg to fit the fixes after the tunnel.
 fusion::Matrix6d increment_covariance(const fusion::FrameEstimate& prev,
                                       const fusion::FrameEstimate& cur) {
   fusion::Matrix6d Sigma = fusion::increment_covariance_from_absolute(prev.pose_cov, cur.pose_cov);
   const double d =
       (cur.T_world_body.translation() - prev.T_world_body.translation()).norm();
-  const double sigma_theta = 1e-4 + 1e-4 * d, sigma_p = 2e-3 + 2e-3 * d;
+  const double sigma_theta = 1e-5 + 1e-5 * d, sigma_p = 2e-4 + 2e-4 * d;
   for (int i = 0; i < 3; ++i) {
     Sigma(i, i) = std::max(Sigma(i, i), sigma_theta * sigma_theta);
     Sigma(i + 3, i + 3) = std::max(Sigma(i + 3, i + 3), sigma_p * sigma_p);
