@@ -60,9 +60,10 @@ TEST_F(SmokeTable, AfrlioBestThenRioThenLio) {
   ASSERT_EQ(metrics_.size(), 3u);
   const double lio = ape("lio"), rio = ape("rio"), afrlio = ape("afrlio");
   std::printf("[smoke_field] APE lio %.3f rio %.3f afrlio %.3f m\n", lio, rio, afrlio);
-  // Measured (seed 17, ground 500 x 200 m): lio 1.091, rio 0.080, afrlio 0.058 m (0.054 before
-  // afrlio's radar mode inserted LiDAR scans at the filter's pose); on the old 300 x 200 m
-  // ground, which ended where the path ends, 1.092 / 0.085 / 0.063. The paper:
+  // Measured (seed 17, ground 500 x 200 m): lio 1.091, rio 0.080, afrlio 0.052 m (0.058 before
+  // the radar mode kept the LiDAR's well-conditioned directions, 0.054 before afrlio's radar mode
+  // inserted LiDAR scans at the filter's pose); on the old 300 x 200 m ground, which ended where
+  // the path ends, 1.092 / 0.085 / 0.063. The paper:
   // 12.8 / 0.67 / 0.55.
   EXPECT_LT(afrlio, rio);
   EXPECT_LT(rio, lio);
