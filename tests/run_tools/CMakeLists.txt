@@ -13,7 +13,7 @@ afrlio_add_test(NAME test_run_tools_core
 target_include_directories(test_run_tools_core PRIVATE ${PROJECT_SOURCE_DIR})
 
 afrlio_add_test(NAME test_run_tools_batch
-  SOURCES test_run_batch.cpp test_compare_table.cpp
+  SOURCES test_run_batch.cpp test_compare_table.cpp test_switch_scoring.cpp
   LIBS afrlio_tools
   LABELS unit TIMEOUT 60)
 target_include_directories(test_run_tools_batch PRIVATE ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "tools/io/metrics_json.hpp"
+#include "tools/run/switch_scoring.hpp"
 
 namespace afrlio::tools {
 namespace {
@@ -68,10 +69,10 @@ nlohmann::json run_metrics(const RunIdentity& id, const std::vector<FrameRecord>
 
   // Mode switches, and the degradation truth they answer.
   nlohmann::json switches = nlohmann::json::array();
-  std::vector<std::pair<double, fusion::Mode>> sw;
+  std::vector<ModeSwitch> mode_switches;
   for (std::size_t i = 1; i < frames.size(); ++i)
     if (frames[i].mode != frames[i - 1].mode) {
-      sw.emplace_back(frames[i].t, frames[i].mode);
+      mode_switches.push_back({frames[i].t, frames[i].mode == fusion::Mode::kRadar});
       switches.push_back({{"t", frames[i].t},
                           {"to", frames[i].mode == fusion::Mode::kLidar ? "lidar" : "radar"}});
     }
@@ -79,29 +80,8 @@ nlohmann::json run_metrics(const RunIdentity& id, const std::vector<FrameRecord>
 
   const auto intervals = degraded_intervals(degraded_scans, 0.35);
   nlohmann::json gt = nlohmann::json::array();
-  std::vector<double> detection, recovery;
-  int false_switches = 0;
   for (const auto& [a, b] : intervals) gt.push_back({a, b});
-  for (const auto& [t, mode] : sw) {
-    if (mode != fusion::Mode::kRadar) continue;
-    // A switch to radar answers an interval when it comes between 1 s before its start and its end.
-    const bool answers = std::any_of(intervals.begin(), intervals.end(), [&](const auto& iv) {
-      return t >= iv.first - 1.0 && t <= iv.second + 0.5;
-    });
-    false_switches += answers ? 0 : 1;
-  }
-  for (const auto& [a, b] : intervals) {
-    for (const auto& [t, mode] : sw)
-      if (mode == fusion::Mode::kRadar && t >= a - 1.0 && t <= b + 0.5) {
-        detection.push_back(std::max(0.0, t - a));
-        break;
-      }
-    for (const auto& [t, mode] : sw)
-      if (mode == fusion::Mode::kLidar && t > b) {
-        recovery.push_back(t - b);
-        break;
-      }
-  }
+  const SwitchScore score = score_switches(intervals, mode_switches);
   auto mean = [](const std::vector<double>& v) -> std::optional<double> {
     if (v.empty()) return std::nullopt;
     double s = 0.0;
@@ -109,10 +89,10 @@ nlohmann::json run_metrics(const RunIdentity& id, const std::vector<FrameRecord>
     return s / static_cast<double>(v.size());
   };
   m["degradation"] = {{"gt_intervals", gt},
-                      {"detection_delay_s", opt(mean(detection))},
-                      {"recovery_delay_s", opt(mean(recovery))},
-                      {"false_switches", false_switches},
-                      {"detected_intervals", detection.size()}};
+                      {"detection_delay_s", opt(mean(score.detection))},
+                      {"recovery_delay_s", opt(mean(score.recovery))},
+                      {"false_switches", score.false_switches},
+                      {"detected_intervals", score.detection.size()}};
 
   // GPS: rejected = left out (weight 0); down-weighted = weight below 1.
   int fixes = 0, outliers = 0, rejected = 0, outliers_caught = 0, inliers = 0, inliers_accepted = 0;
