@@ -45,6 +45,18 @@ struct KeyframeConfig {
   double max_interval_s = 5.0;  // bounds the odometry covariance carried by one between-factor
 };
 
+// The final smoothing of the whole trajectory after a run (PoseGraph::smoothed_poses): every
+// keyframe, every between-factor, every fix with the gate's weight, and the fixes' slow error as
+// a Gauss-Markov bias per fix (fusion/factors/gps_bias_factors.hpp).
+struct SmoothingConfig {
+  int max_iterations = 50;
+  // A standalone receiver's error is dominated by the atmosphere's slowly varying delays (tens of
+  // seconds and more) and re-converges over seconds after an outage; this share of each axis's
+  // reported variance is given to that slow part, the rest is white.
+  double gps_correlation_time_s = 30.0;
+  double gps_correlated_share = 0.8;
+};
+
 // The sliding-window pose graph. The newest `window` keyframes are free; the one just before them
 // is held constant (it carries the past: conditioning, an approximation of marginalisation) and
 // anything older leaves the Ceres problem, so a solve costs O(window) whatever the run length.
@@ -60,6 +72,7 @@ struct GraphConfig {
   // 1.21 m, campus_static 0.12 -> 0.49 m (its NLOS-biased fixes), constant policy on tunnel_gnss
   // 1.41 -> 11.4 m. Off by default until the gate copes with biased fixes that pass the test.
   bool marginalise_anchor = false;
+  SmoothingConfig smoothing;
 };
 
 // Odometry-to-ENU alignment (yaw + translation, 4 DoF: gravity fixes roll and pitch) from the
@@ -129,6 +142,16 @@ inline void validate(const BackendConfig& c) {
     fail("graph.window must be >= 2, got " + std::to_string(c.graph.window) + ".");
   if (c.graph.max_iterations < 1)
     fail("graph.max_iterations must be >= 1, got " + std::to_string(c.graph.max_iterations) + ".");
+  const SmoothingConfig& sm = c.graph.smoothing;
+  if (sm.max_iterations < 1)
+    fail("graph.smoothing.max_iterations must be >= 1, got " + std::to_string(sm.max_iterations) +
+         ".");
+  if (!(sm.gps_correlation_time_s > 0.0))
+    fail("graph.smoothing.gps_correlation_time_s must be > 0, got " +
+         num(sm.gps_correlation_time_s) + ".");
+  if (!(sm.gps_correlated_share >= 0.0 && sm.gps_correlated_share < 1.0))
+    fail("graph.smoothing.gps_correlated_share must be in [0, 1), got " +
+         num(sm.gps_correlated_share) + ".");
   if (!(c.alignment.min_travel_m > 0.0))
     fail("alignment.min_travel_m must be > 0, got " + num(c.alignment.min_travel_m) + ".");
   if (c.alignment.min_fixes < 3)

@@ -1,6 +1,8 @@
 #include "fusion/pose_graph.hpp"
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <deque>
 #include <stdexcept>
 #include <string>
@@ -13,6 +15,7 @@
 #include "fusion/alignment_statistics.hpp"
 #include "fusion/factors/alignment_prior_factor.hpp"
 #include "fusion/factors/between_factor.hpp"
+#include "fusion/factors/gps_bias_factors.hpp"
 #include "fusion/factors/gps_enu_factor.hpp"
 #include "fusion/factors/pose_prior_factor.hpp"
 #include "fusion/pose_graph_frames.hpp"
@@ -40,6 +43,8 @@ Eigen::MatrixXd sqrt_information(const Eigen::MatrixXd& Sigma, const char* what)
 
 namespace {
 
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
 struct PoseBlock {
   double q[4] = {0.0, 0.0, 0.0, 1.0};  // x y z w (Eigen storage order)
   double t[3] = {0.0, 0.0, 0.0};
@@ -66,6 +71,15 @@ struct GpsRecord {
   double w_v = 0.0;  // rho / sigma_v^2
 };
 
+// A fix as it entered the graph, kept for the whole run (smoothed_poses).
+struct GpsFactorRecord {
+  int keyframe = 0;
+  double t = 0.0;
+  Eigen::Vector3d p_k_point;
+  Eigen::Vector3d p_enu;
+  double sigma_h = 1.0, sigma_v = 1.0, weight = 1.0;
+};
+
 }  // namespace
 
 struct PoseGraph::Impl {
@@ -82,6 +96,7 @@ struct PoseGraph::Impl {
     Matrix6d Sigma = Matrix6d::Zero();
   };
   std::deque<Increment> increments;
+  std::vector<GpsFactorRecord> all_gps;  // every fix that entered the graph, in order
   // The anchor (keyframe first_free - 1): its prior's mean and covariance (the gauge keyframe 0
   // with zero covariance, held constant instead of carrying a prior).
   ceres::ResidualBlockId anchor_prior = nullptr;
@@ -294,7 +309,7 @@ Eigen::Isometry3d PoseGraph::T_enu_world() const {
 
 void PoseGraph::add_gps_factor(int k, const Eigen::Vector3d& p_k_point,
                                const Eigen::Vector3d& p_enu, double sigma_h, double sigma_v,
-                               double weight) {
+                               double weight, double t_fix) {
   const std::string at = "PoseGraph::add_gps_factor (keyframe " + std::to_string(k) + "): ";
   if (!impl_->has_alignment) throw std::invalid_argument(at + "call set_alignment first.");
   if (k < 0 || k >= size()) {
@@ -312,6 +327,7 @@ void PoseGraph::add_gps_factor(int k, const Eigen::Vector3d& p_k_point,
     throw std::invalid_argument(at + "a position is not finite.");
   }
   const GpsRecord g{p_k_point, p_enu, weight / (sigma_h * sigma_h), weight / (sigma_v * sigma_v)};
+  impl_->all_gps.push_back({k, t_fix, p_k_point, p_enu, sigma_h, sigma_v, weight});
   const auto i = static_cast<std::size_t>(k);
   PoseBlock& b = impl_->blocks[i];
   if (k < impl_->first_in_problem) {
@@ -359,6 +375,92 @@ GraphSolveSummary PoseGraph::optimize() {
   out.iterations = static_cast<int>(summary.iterations.size());
   out.initial_cost = summary.initial_cost;
   out.final_cost = summary.final_cost;
+  return out;
+}
+
+std::vector<Eigen::Isometry3d> PoseGraph::smoothed_poses(GraphSolveSummary* summary) const {
+  const Impl& g = *impl_;
+  const SmoothingConfig& sc = g.config.smoothing;
+  std::vector<Eigen::Isometry3d> current = poses();
+  if (summary) *summary = GraphSolveSummary{};
+  if (current.size() < 2) return current;
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  ceres::EigenQuaternionManifold manifold;
+  std::vector<PoseBlock> blocks(current.size());
+  for (std::size_t k = 0; k < blocks.size(); ++k) {
+    blocks[k].set(current[k]);
+    problem.AddParameterBlock(blocks[k].q, 4, &manifold);
+    problem.AddParameterBlock(blocks[k].t, 3);
+  }
+  problem.SetParameterBlockConstant(blocks[0].q);  // the gauge, as in the window
+  problem.SetParameterBlockConstant(blocks[0].t);
+  for (std::size_t k = 1; k < blocks.size(); ++k) {
+    const Impl::Increment& inc = g.increments[k];
+    problem.AddResidualBlock(
+        factors::BetweenFactor::Create(Eigen::Quaterniond(inc.T_prev_cur.linear()),
+                                       inc.T_prev_cur.translation(),
+                                       sqrt_information(inc.Sigma, "PoseGraph between-factor")),
+        nullptr, blocks[k - 1].q, blocks[k - 1].t, blocks[k].q, blocks[k].t);
+  }
+  double alignment[4] = {g.alignment[0], g.alignment[1], g.alignment[2], g.alignment[3]};
+  // One bias per fix (fusion/factors/gps_bias_factors.hpp), in the order the fixes came.
+  std::vector<std::array<double, 3>> biases(g.all_gps.size(), {0.0, 0.0, 0.0});
+  if (g.has_alignment && !g.all_gps.empty()) {
+    problem.AddParameterBlock(alignment, 4);
+    const double share = sc.gps_correlated_share, white = 1.0 - share;
+    for (std::size_t j = 0; j < g.all_gps.size(); ++j) {
+      const GpsFactorRecord& r = g.all_gps[j];
+      PoseBlock& b = blocks[static_cast<std::size_t>(r.keyframe)];
+      if (share <= 0.0) {
+        problem.AddResidualBlock(
+            factors::GpsEnuFactor::Create(r.p_k_point, r.p_enu, r.sigma_h, r.sigma_v, r.weight),
+            nullptr, b.q, b.t, alignment);
+        continue;
+      }
+      const double s_bh = r.sigma_h * std::sqrt(share), s_bv = r.sigma_v * std::sqrt(share);
+      problem.AddResidualBlock(
+          factors::GpsBiasedEnuFactor::Create(r.p_k_point, r.p_enu, r.sigma_h * std::sqrt(white),
+                                              r.sigma_v * std::sqrt(white), r.weight),
+          nullptr, b.q, b.t, alignment, biases[j].data());
+      const double dt = j > 0 ? r.t - g.all_gps[j - 1].t : kInfinity;
+      const double phi = std::isfinite(dt) && dt >= 0.0 ? std::exp(-dt / sc.gps_correlation_time_s)
+                                                         : 0.0;
+      if (j == 0 || phi < 1e-6) {
+        problem.AddResidualBlock(
+            factors::BiasPriorFactor::Create(Eigen::Vector3d(1.0 / s_bh, 1.0 / s_bh, 1.0 / s_bv)),
+            nullptr, biases[j].data());
+      } else {
+        const double d = std::sqrt(1.0 - phi * phi);
+        problem.AddResidualBlock(
+            factors::GaussMarkovFactor::Create(
+                phi, Eigen::Vector3d(1.0 / (s_bh * d), 1.0 / (s_bh * d), 1.0 / (s_bv * d))),
+            nullptr, biases[j - 1].data(), biases[j].data());
+      }
+    }
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  options.max_num_iterations = sc.max_iterations;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary s;
+  ceres::Solve(options, &problem, &s);
+  if (summary) {
+    summary->iterations = static_cast<int>(s.iterations.size());
+    summary->initial_cost = s.initial_cost;
+    summary->final_cost = s.final_cost;
+    summary->free_keyframes = static_cast<int>(blocks.size()) - 1;
+    summary->residual_blocks = problem.NumResidualBlocks();
+  }
+  if (!s.IsSolutionUsable() || !(s.final_cost <= s.initial_cost)) return current;
+  std::vector<Eigen::Isometry3d> out;
+  out.reserve(blocks.size());
+  for (const PoseBlock& b : blocks) {
+    out.push_back(b.get());
+    if (!out.back().matrix().allFinite()) return current;
+  }
   return out;
 }
 

@@ -22,6 +22,7 @@
 // Ceres problem; their GPS factors stay, exactly, as one factor on the alignment
 // (fusion/alignment_statistics.hpp). The first keyframe fixes the gauge. Each optimize() runs at
 // most `max_iterations` Levenberg-Marquardt iterations from the previous solution.
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -75,8 +76,11 @@ class PoseGraph {
   // A keyframe older than the window constrains only the alignment. Throws std::invalid_argument
   // before set_alignment, for a keyframe that does not exist, a weight outside (0, 1], a sigma
   // not > 0 or a non-finite position.
+  // t_fix: the fix's time, which orders the fixes' slow error in smoothed_poses (NaN: unknown,
+  // taken as independent of the fix before).
   void add_gps_factor(int k, const Eigen::Vector3d& p_k_point, const Eigen::Vector3d& p_enu,
-                      double sigma_h, double sigma_v, double weight);
+                      double sigma_h, double sigma_v, double weight,
+                      double t_fix = std::numeric_limits<double>::quiet_NaN());
   // The marginal covariance of keyframe k's translation in the current solution (ceres::Covariance),
   // or nothing when k is not free or the problem is rank deficient.
   std::optional<Eigen::Matrix3d> translation_covariance(int k) const;
@@ -84,6 +88,15 @@ class PoseGraph {
   int folded_gps_fixes() const;
 
   GraphSolveSummary optimize();
+
+  // The whole trajectory smoothed once more, after the run: every keyframe free but the first
+  // (the gauge), every between-factor, every GPS factor with the weight the gate gave it online
+  // and its slow error as a Gauss-Markov bias (GraphConfig::smoothing), and the alignment, solved
+  // to convergence from the current estimate. The paper's graph (iSAM2, no window) keeps every
+  // keyframe, so the fixes after a tunnel also correct the poses inside it; the sliding window
+  // cannot, being causal. Returns the smoothed T_world_body of every keyframe (the current ones
+  // when the solve fails) and leaves the window untouched. Cost O(keyframes) per iteration.
+  std::vector<Eigen::Isometry3d> smoothed_poses(GraphSolveSummary* summary = nullptr) const;
 
   int size() const;
   bool is_free(int k) const;

@@ -60,6 +60,16 @@ std::vector<KeyframeEstimate> Backend::keyframes() const {
   return out;
 }
 
+std::vector<KeyframeEstimate> Backend::smoothed_keyframes(GraphSolveSummary* summary) const {
+  const std::vector<Eigen::Isometry3d> poses = graph_.smoothed_poses(summary);
+  std::vector<KeyframeEstimate> out;
+  out.reserve(keyframes_.size());
+  for (const KeyframeInfo& k : keyframes_) {
+    out.push_back({k.t, poses[static_cast<std::size_t>(k.graph_index)], k.T_odom_body});
+  }
+  return out;
+}
+
 bool Backend::add_odometry(const OdometrySample& sample) {
   const bool first = buffer_.empty();
   const Eigen::Isometry3d T_prev =
@@ -319,7 +329,7 @@ void Backend::start_alignment(const GpsAlignment& a) {
 
 void Backend::attach_factor(const FixState& fix, double weight) {
   graph_.add_gps_factor(fix.keyframe, fix.p_keyframe_antenna, fix.p_enu, fix.sigma_h, fix.sigma_v,
-                        weight);
+                        weight, fix.t);
   dirty_ = true;
 }
 

@@ -87,6 +87,9 @@ class Backend {
 
   const std::vector<GpsFixReport>& gps_reports() const { return reports_; }
   std::vector<KeyframeEstimate> keyframes() const;
+  // The keyframes after the whole graph was smoothed once more (PoseGraph::smoothed_poses): the
+  // final trajectory, in which the fixes after an outage also correct the poses before them.
+  std::vector<KeyframeEstimate> smoothed_keyframes(GraphSolveSummary* summary = nullptr) const;
   const GraphSolveSummary& last_solve() const { return last_solve_; }
   const BackendConfig& config() const { return config_; }
 

@@ -13,3 +13,9 @@ afrlio_add_test(NAME regression_tunnel_gps
   LABELS scenario slow TIMEOUT 900)
 target_include_directories(regression_tunnel_gps PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(regression_tunnel_gps afrlio)
+afrlio_add_test(NAME regression_tunnel_gps_long
+  SOURCES test_tunnel_gps_long.cpp
+  LIBS nlohmann_json::nlohmann_json Eigen3::Eigen
+  LABELS scenario slow TIMEOUT 900)
+target_include_directories(regression_tunnel_gps_long PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(regression_tunnel_gps_long afrlio)

@@ -19,7 +19,10 @@ struct FrameRecord {
   int n_lidar = 0, n_lidar_removed = 0;
   int n_radar_static = 0, n_radar_dynamic = 0, n_radar_noise = 0;
   double ego_velocity_error = kNaN;
-  Eigen::Isometry3d T_world_body_est = Eigen::Isometry3d::Identity();   // after the pose graph
+  // The final estimate: after the pose graph, smoothed over the whole run (final_trajectory.hpp).
+  Eigen::Isometry3d T_world_body_est = Eigen::Isometry3d::Identity();
+  // What the system gave at the frame's time (the sliding window, causal).
+  Eigen::Isometry3d T_world_body_online = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_odom_body = Eigen::Isometry3d::Identity();        // front end
   Eigen::Isometry3d T_world_body_true = Eigen::Isometry3d::Identity();
 };

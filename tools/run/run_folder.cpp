@@ -36,7 +36,7 @@ void begin_run_folder(const std::filesystem::path& dir) {
 
 void mark_run_incomplete(const std::filesystem::path& dir, const std::string& reason) {
   std::string missing;
-  for (const char* f : {"groundtruth.tum", "estimate.tum", "odometry.tum", "timeline.csv",
+  for (const char* f : {"groundtruth.tum", "estimate.tum", "online.tum", "odometry.tum", "timeline.csv",
                         "metrics.json"}) {
     std::error_code ec;
     if (!std::filesystem::exists(dir / f, ec)) missing += std::string(" ") + f;
@@ -54,14 +54,16 @@ bool run_folder_complete(const std::filesystem::path& dir) {
 void write_run_tables(const std::filesystem::path& dir, const std::vector<FrameRecord>& frames,
                       const std::vector<double>& position_errors,
                       const std::vector<GpsRecord>& gps) {
-  Trajectory gt, est, odom;
+  Trajectory gt, est, online, odom;
   for (const auto& f : frames) {
     gt.push_back(stamped(f.t, f.T_world_body_true));
     est.push_back(stamped(f.t, f.T_world_body_est));
+    online.push_back(stamped(f.t, f.T_world_body_online));
     odom.push_back(stamped(f.t, f.T_odom_body));
   }
   write_tum(dir / "groundtruth.tum", gt);
   write_tum(dir / "estimate.tum", est);
+  write_tum(dir / "online.tum", online);
   write_tum(dir / "odometry.tum", odom);
 
   // The GNSS epoch of each frame: the latest one in (previous frame, this frame].

@@ -10,6 +10,7 @@
 #include "sim/bridge.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/io/atomic_write.hpp"
+#include "tools/run/final_trajectory.hpp"
 #include "tools/run/run_folder.hpp"
 #include "tools/run/run_metrics.hpp"
 #include "tools/run/scene_map.hpp"
@@ -67,12 +68,17 @@ void copy_scenario(const std::filesystem::path& from, const std::filesystem::pat
 // kept. Sized on tunnel_gnss, GPS off: the front end ends 0.07 m off after 760 m (0.01%; the
 // radar mode keeps the LiDAR's well-conditioned directions since session 6). Ten times looser
 // (the floor sized for the 0.1% drift before) let the fixes' own 1-1.5 m biases into the window:
-// adaptive 0.063 m against 0.032 m GPS off; at this floor 0.020 m (campus_static 0.088 m,
+// adaptive 0.063 m against 0.032 m GPS off; at this floor 0.020 m in session 6 (campus_static 0.088 m,
 // highway_tunnel 0.152 m, demo 0.109 m). Much looser still (1% and 1 mrad/m) the graph turned the
 // poses by 2-3 deg to fit the fixes after the tunnel.
 fusion::Matrix6d increment_covariance(const fusion::FrameEstimate& prev,
                                       const fusion::FrameEstimate& cur) {
-  fusion::Matrix6d Sigma = fusion::increment_covariance_from_absolute(prev.pose_cov, cur.pose_cov);
+  // The eigenvalue floor only keeps the matrix positive definite (1e-12: 1 micro-rad, 1 micro-m);
+  // at 1e-8 it had been a 0.1 mrad random walk per frame on every rotation axis, five to ten
+  // times the drift model below, which let the final smoothing of tunnel_gnss tilt the
+  // trajectory towards the fixes after the exit (APE 0.28 m, 0.13 m now).
+  fusion::Matrix6d Sigma =
+      fusion::increment_covariance_from_absolute(prev.pose_cov, cur.pose_cov, 1e-12);
   const double d =
       (cur.T_world_body.translation() - prev.T_world_body.translation()).norm();
   const double sigma_theta = 1e-5 + 1e-5 * d, sigma_p = 2e-4 + 2e-4 * d;
@@ -81,6 +87,50 @@ fusion::Matrix6d increment_covariance(const fusion::FrameEstimate& prev,
     Sigma(i + 3, i + 3) = std::max(Sigma(i + 3, i + 3), sigma_p * sigma_p);
   }
   return Sigma;
+}
+
+// APE, RPE and the per-frame position error of an estimate against the truth, as evo computes
+// them (tools/eval), with the 4-DoF fallback for a straight path.
+struct Accuracy {
+  std::optional<double> ape, rpe;
+  std::string alignment = "se3";
+  std::vector<double> errors;
+};
+
+Accuracy accuracy(const Trajectory& ref, const Trajectory& est) {
+  Accuracy out;
+  out.errors.assign(est.size(), kNaN);
+  try {
+    const auto result = eval::evaluate(ref, est);
+    out.ape = result.ape.rmse;
+    out.rpe = result.rpe.rmse;
+    for (std::size_t i = 0; i < est.size(); ++i)
+      out.errors[i] = (result.alignment(est[i].p_world_body) - ref[i].p_world_body).norm();
+  } catch (const eval::EvalError&) {
+    // A straight path leaves the roll about its line free, and evo refuses the SE(3) alignment
+    // (eval::DegenerateAlignment). Align yaw and translation instead (the 4-DoF alignment of
+    // visual-inertial evaluation), say so in metrics.json; the RPE needs no alignment.
+    if (const auto yaw = yaw_translation_alignment(ref, est)) {
+      double sq = 0.0;
+      bool finite = true;
+      for (std::size_t i = 0; i < est.size(); ++i) {
+        out.errors[i] = ((*yaw) * est[i].p_world_body - ref[i].p_world_body).norm();
+        finite = finite && std::isfinite(out.errors[i]);
+        sq += out.errors[i] * out.errors[i];
+      }
+      if (finite) out.ape = std::sqrt(sq / double(est.size()));
+      out.alignment = "yaw_translation";
+      try {
+        eval::EvalOptions none;
+        none.alignment = eval::Alignment::none;
+        out.rpe = eval::evaluate(ref, est, none).rpe.rmse;
+      } catch (const std::exception&) {
+      }
+    }
+  } catch (const std::exception&) {
+    // A non-finite estimate: the run is reported as failed.
+  }
+  return out;
 }
 
 }  // namespace
@@ -235,7 +285,8 @@ RunOutcome run_scenario(const RunOptions& opt) {
     f.n_radar_noise = last_radar.n_noise;
     f.ego_velocity_error = last_radar.ego_velocity_error.value_or(kNaN);
     f.T_odom_body = estimate->T_world_body;
-    f.T_world_body_est = backend.fused(estimate->T_world_body);
+    f.T_world_body_online = backend.fused(estimate->T_world_body);
+    f.T_world_body_est = f.T_world_body_online;
     f.T_world_body_true = pose_of(sim.trajectory->at(f.t));
     frames.push_back(f);
 
@@ -249,6 +300,17 @@ RunOutcome run_scenario(const RunOptions& opt) {
   if (outcome.interrupted) {
     mark_run_incomplete(dir, "the run was interrupted before it finished");
     return outcome;
+  }
+
+  // The final trajectory: the whole graph smoothed once more, so the fixes after an outage also
+  // correct the poses inside it (the paper's graph keeps every keyframe). Without GPS factors the
+  // graph is the odometry chain and nothing would move.
+  fusion::GraphSolveSummary smoothing;
+  double smoothing_ms = 0.0;
+  if (opt.gps != fusion::GpsPolicy::kOff) {
+    const auto ts = Clock::now();
+    apply_smoothed_keyframes(backend.smoothed_keyframes(&smoothing), frames);
+    smoothing_ms = ms_since(ts);
   }
 
   // The back end's verdict on every GNSS epoch, matched by stamp.
@@ -271,39 +333,16 @@ RunOutcome run_scenario(const RunOptions& opt) {
     est.push_back({f.t, f.T_world_body_est.translation(),
                    Eigen::Quaterniond(f.T_world_body_est.linear())});
   }
-  std::optional<double> ape, rpe;
-  std::string ape_alignment = "se3";
-  std::vector<double> errors(frames.size(), kNaN);
-  try {
-    const auto result = eval::evaluate(ref, est);
-    ape = result.ape.rmse;
-    rpe = result.rpe.rmse;
-    for (std::size_t i = 0; i < frames.size(); ++i)
-      errors[i] = (result.alignment(est[i].p_world_body) - ref[i].p_world_body).norm();
-  } catch (const eval::EvalError&) {
-    // A straight path leaves the roll about its line free, and evo refuses the SE(3) alignment
-    // (eval::DegenerateAlignment). Align yaw and translation instead (the 4-DoF alignment of
-    // visual-inertial evaluation), say so in metrics.json; the RPE needs no alignment.
-    if (const auto yaw = yaw_translation_alignment(ref, est)) {
-      double sq = 0.0;
-      bool finite = true;
-      for (std::size_t i = 0; i < frames.size(); ++i) {
-        errors[i] = ((*yaw) * est[i].p_world_body - ref[i].p_world_body).norm();
-        finite = finite && std::isfinite(errors[i]);
-        sq += errors[i] * errors[i];
-      }
-      if (finite) ape = std::sqrt(sq / double(frames.size()));
-      ape_alignment = "yaw_translation";
-      try {
-        eval::EvalOptions none;
-        none.alignment = eval::Alignment::none;
-        rpe = eval::evaluate(ref, est, none).rpe.rmse;
-      } catch (const std::exception&) {
-      }
-    }
-  } catch (const std::exception&) {
-    // A non-finite estimate: the run is reported as failed.
-  }
+  const Accuracy final_accuracy = accuracy(ref, est);
+  const std::optional<double> ape = final_accuracy.ape, rpe = final_accuracy.rpe;
+  const std::string ape_alignment = final_accuracy.alignment;
+  const std::vector<double>& errors = final_accuracy.errors;
+  // The online (causal) estimate's accuracy beside the final one.
+  Trajectory online;
+  for (const auto& f : frames)
+    online.push_back({f.t, f.T_world_body_online.translation(),
+                      Eigen::Quaterniond(f.T_world_body_online.linear())});
+  const Accuracy online_accuracy = accuracy(ref, online);
 
   write_run_tables(dir, frames, errors, gps);
   if (opt.render) scene.write(dir / "scene_points.pcd");
@@ -322,6 +361,16 @@ RunOutcome run_scenario(const RunOptions& opt) {
                                  {"doppler_readmitted", c.doppler_readmitted},
                                  {"filter_resets", c.filter_resets}};
   outcome.metrics["ape_alignment"] = ape_alignment;
+  auto opt_json = [](const std::optional<double>& v) {
+    return v && std::isfinite(*v) ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  outcome.metrics["online"] = {{"ape_rmse_m", opt_json(online_accuracy.ape)},
+                               {"rpe_rmse_m", opt_json(online_accuracy.rpe)}};
+  outcome.metrics["smoothing"] = {{"free_keyframes", smoothing.free_keyframes},
+                                  {"iterations", smoothing.iterations},
+                                  {"initial_cost", smoothing.initial_cost},
+                                  {"final_cost", smoothing.final_cost},
+                                  {"ms", smoothing_ms}};
   // "gps" holds the fix figures (outputs.md); the policy is repeated under its own key.
   outcome.metrics["gps_policy"] = gps_policy_name(opt.gps);
   outcome.metrics["gps_thresholds"] = {{"t_min", bcfg.gate.t_min}, {"t_max", bcfg.gate.t_max}};

@@ -1,0 +1,94 @@
+// Scenario regression (issues 7 and 8): the GPS policies where the GPS matters, end to end with
+// `afrlio run` on scenarios/tunnel_gnss_long.yaml (its own seed): a car at 15 m/s through a
+// 1200 m tunnel, 80 s without a fix, multipath at both portals. The radar-inertial odometry leaves
+// the tunnel about 2 m low (its pitch drifts with the accelerometer bias); what each policy makes
+// of the fixes after the exit decides the final trajectory (estimate.tum, smoothed over the run).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "tests/regression/policy_runs.hpp"
+#include "tests/run_tools/temp_dir.hpp"
+
+namespace afrlio::tools {
+namespace {
+
+const std::string kScenario =
+    std::string(AFRLIO_SOURCE_DIR) + "/scenarios/tunnel_gnss_long.yaml";
+const std::vector<PolicyRun> kRuns = {{"afrlio", "off"},
+                                      {"afrlio", "constant"},
+                                      {"afrlio", "threshold"},
+                                      {"afrlio", "adaptive"}};
+
+class LongTunnelGps : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("regression_tunnel_long");
+    results_ = run_policies(kScenario, kRuns, dir_->path());
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static inline TempDir* dir_ = nullptr;
+  static inline PolicyResults results_;
+};
+
+TEST_F(LongTunnelGps, EveryRunCompletes) {
+  for (const PolicyRun& r : kRuns) {
+    EXPECT_EQ(results_.status[r.name()], 0) << r.name();
+    ASSERT_TRUE(results_.metrics.count(r.name())) << r.name() << ": no metrics.json";
+    EXPECT_FALSE(results_.metrics[r.name()]["failed"].get<bool>()) << r.name();
+  }
+}
+
+// Issue 7's gates: adaptive at most 0.5 x threshold and 0.2 x constant; the paper's ordering
+// Adaptive < Threshold < Constant (issue 8); the GPS never worse than none.
+TEST_F(LongTunnelGps, AdaptiveBeatsThresholdAndConstant) {
+  ASSERT_EQ(results_.metrics.size(), kRuns.size());
+  const double off = results_.ape("afrlio_off"), constant = results_.ape("afrlio_constant");
+  const double threshold = results_.ape("afrlio_threshold");
+  const double adaptive = results_.ape("afrlio_adaptive");
+  std::printf("[tunnel_gnss_long] APE off %.3f constant %.3f threshold %.3f adaptive %.3f m\n",
+              off, constant, threshold, adaptive);
+  // Measured (seed 15): off 0.999, constant 1.575, threshold 0.967, adaptive 0.181 m.
+  EXPECT_LE(adaptive, 0.5 * threshold);
+  EXPECT_LE(adaptive, 0.2 * constant);
+  EXPECT_LT(threshold, constant);
+  EXPECT_LE(adaptive, 0.5 * off);
+  EXPECT_GE(constant, 1.2 * off);  // constant: visibly corrupted by the portal outliers
+}
+
+// Threshold-GPS's failure: the drift out of the tunnel fails its one test, and with no way back
+// it leaves every fix after the exit out. Adaptive-GPS's recovery re-references and takes them.
+TEST_F(LongTunnelGps, ThresholdLocksOutAfterTheTunnelAdaptiveDoesNot) {
+  const auto& a = results_.metrics.at("afrlio_adaptive")["gps"];
+  const auto& t = results_.metrics.at("afrlio_threshold")["gps"];
+  std::printf("[tunnel_gnss_long] inlier acceptance adaptive %.3f threshold %.3f\n",
+              a["inlier_acceptance"].get<double>(), t["inlier_acceptance"].get<double>());
+  EXPECT_GE(a["inlier_acceptance"].get<double>(), 0.9);
+  EXPECT_LT(t["inlier_acceptance"].get<double>(), 0.7);
+}
+
+TEST_F(LongTunnelGps, AdaptiveGatesTheOutliers) {
+  const auto& g = results_.metrics.at("afrlio_adaptive")["gps"];
+  ASSERT_GT(g["outliers_gt"].get<int>(), 20) << "the portals gave no multipath";
+  std::printf("[tunnel_gnss_long] adaptive outlier recall %.3f, inlier acceptance %.3f\n",
+              g["outlier_recall"].get<double>(), g["inlier_acceptance"].get<double>());
+  // Measured 0.980 and 0.934; issue 7 asks at least 0.95 and 0.9.
+  EXPECT_GE(g["outlier_recall"].get<double>(), 0.95);
+  EXPECT_GE(g["inlier_acceptance"].get<double>(), 0.9);
+}
+
+TEST_F(LongTunnelGps, NoJumpWhenTheGpsReturns) {
+  // The exit portal is at x = 1400 m, about 94 s in.
+  const double step = max_correction_step(dir_->path() / "afrlio_adaptive", 90.0);
+  std::printf("[tunnel_gnss_long] adaptive: largest online correction step after the tunnel "
+              "%.3f m\n", step);
+  EXPECT_LE(step, 3.0 * 0.5);  // 3 sigma of the reported horizontal fix noise
+}
+
+}  // namespace
+}  // namespace afrlio::tools
