@@ -67,7 +67,8 @@ class GpsBiasedEnuFactor {
 // Gauss-Markov step), or diag(1/s_b) b for the first bias (its stationary prior: one parameter).
 class GaussMarkovFactor {
  public:
-  GaussMarkovFactor(double phi, const Eigen::Vector3d& inv_sigma) : phi_(phi), inv_sigma_(inv_sigma) {}
+  GaussMarkovFactor(double phi, const Eigen::Vector3d& inv_sigma)
+      : phi_(phi), inv_sigma_(inv_sigma) {}
 
   template <typename T>
   bool operator()(const T* const b_prev, const T* const b_cur, T* residual) const {

@@ -36,8 +36,8 @@ void begin_run_folder(const std::filesystem::path& dir) {
 
 void mark_run_incomplete(const std::filesystem::path& dir, const std::string& reason) {
   std::string missing;
-  for (const char* f : {"groundtruth.tum", "estimate.tum", "online.tum", "odometry.tum", "timeline.csv",
-                        "metrics.json"}) {
+  for (const char* f : {"groundtruth.tum", "estimate.tum", "online.tum", "odometry.tum",
+                        "timeline.csv", "metrics.json"}) {
     std::error_code ec;
     if (!std::filesystem::exists(dir / f, ec)) missing += std::string(" ") + f;
   }

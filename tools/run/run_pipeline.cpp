@@ -68,9 +68,9 @@ void copy_scenario(const std::filesystem::path& from, const std::filesystem::pat
 // kept. Sized on tunnel_gnss, GPS off: the front end ends 0.07 m off after 760 m (0.01%; the
 // radar mode keeps the LiDAR's well-conditioned directions since session 6). Ten times looser
 // (the floor sized for the 0.1% drift before) let the fixes' own 1-1.5 m biases into the window:
-// adaptive 0.063 m against 0.032 m GPS off; at this floor 0.020 m in session 6 (campus_static 0.088 m,
-// highway_tunnel 0.152 m, demo 0.109 m). Much looser still (1% and 1 mrad/m) the graph turned the
-// poses by 2-3 deg to fit the fixes after the tunnel.
+// adaptive 0.063 m against 0.032 m GPS off; at this floor 0.020 m in session 6 (campus_static
+// 0.088 m, highway_tunnel 0.152 m, demo 0.109 m). Much looser still (1% and 1 mrad/m) the graph
+// turned the poses by 2-3 deg to fit the fixes after the tunnel.
 fusion::Matrix6d increment_covariance(const fusion::FrameEstimate& prev,
                                       const fusion::FrameEstimate& cur) {
   // The eigenvalue floor only keeps the matrix positive definite (1e-12: 1 micro-rad, 1 micro-m);
