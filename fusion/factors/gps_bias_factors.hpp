@@ -20,6 +20,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "fusion/factors/gps_enu_factor.hpp"
+
 namespace afrlio::fusion::factors {
 
 // Residual (3): sqrt(rho) diag(1/s_wh, 1/s_wh, 1/s_wv) (R_z(psi) (R_k p + t_k) + t + b - p_enu).
@@ -36,16 +38,8 @@ class GpsBiasedEnuFactor {
   template <typename T>
   bool operator()(const T* const q_k_ptr, const T* const t_k_ptr, const T* const x_a,
                   const T* const b, T* residual_ptr) const {
-    using std::cos;
-    using std::sin;
-    const Eigen::Map<const Eigen::Quaternion<T>> q_k(q_k_ptr);
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_k(t_k_ptr);
-    const Eigen::Matrix<T, 3, 1> p_world = q_k * p_k_point_.template cast<T>() + t_k;
-    const T c = cos(x_a[0]), s = sin(x_a[0]);
-    Eigen::Matrix<T, 3, 1> e;
-    e.x() = c * p_world.x() - s * p_world.y() + x_a[1] + b[0] - T(p_enu_.x());
-    e.y() = s * p_world.x() + c * p_world.y() + x_a[2] + b[1] - T(p_enu_.y());
-    e.z() = p_world.z() + x_a[3] + b[2] - T(p_enu_.z());
+    const Eigen::Matrix<T, 3, 1> e = enu_error(q_k_ptr, t_k_ptr, x_a, p_k_point_, p_enu_) +
+                                     Eigen::Map<const Eigen::Matrix<T, 3, 1>>(b);
     Eigen::Map<Eigen::Matrix<T, 3, 1>> residual(residual_ptr);
     residual = scale_.template cast<T>().cwiseProduct(e);
     return true;

@@ -21,6 +21,23 @@
 
 namespace afrlio::fusion::factors {
 
+// e = R_z(psi) (R_k p_k_point + t_k) + t - p_enu, with x_a = [psi, t_x, t_y, t_z].
+template <typename T>
+Eigen::Matrix<T, 3, 1> enu_error(const T* const q_k_ptr, const T* const t_k_ptr, const T* const x_a,
+                                 const Eigen::Vector3d& p_k_point, const Eigen::Vector3d& p_enu) {
+  using std::cos;
+  using std::sin;
+  const Eigen::Map<const Eigen::Quaternion<T>> q_k(q_k_ptr);
+  const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_k(t_k_ptr);
+  const Eigen::Matrix<T, 3, 1> p_world = q_k * p_k_point.template cast<T>() + t_k;
+  const T c = cos(x_a[0]), s = sin(x_a[0]);
+  Eigen::Matrix<T, 3, 1> e;
+  e.x() = c * p_world.x() - s * p_world.y() + x_a[1] - T(p_enu.x());
+  e.y() = s * p_world.x() + c * p_world.y() + x_a[2] - T(p_enu.y());
+  e.z() = p_world.z() + x_a[3] - T(p_enu.z());
+  return e;
+}
+
 class GpsEnuFactor {
  public:
   GpsEnuFactor(const Eigen::Vector3d& p_k_point, const Eigen::Vector3d& p_enu, double sigma_h,
@@ -33,16 +50,7 @@ class GpsEnuFactor {
   template <typename T>
   bool operator()(const T* const q_k_ptr, const T* const t_k_ptr, const T* const x_a,
                   T* residual_ptr) const {
-    using std::cos;
-    using std::sin;
-    const Eigen::Map<const Eigen::Quaternion<T>> q_k(q_k_ptr);
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_k(t_k_ptr);
-    const Eigen::Matrix<T, 3, 1> p_world = q_k * p_k_point_.template cast<T>() + t_k;
-    const T c = cos(x_a[0]), s = sin(x_a[0]);
-    Eigen::Matrix<T, 3, 1> e;
-    e.x() = c * p_world.x() - s * p_world.y() + x_a[1] - T(p_enu_.x());
-    e.y() = s * p_world.x() + c * p_world.y() + x_a[2] - T(p_enu_.y());
-    e.z() = p_world.z() + x_a[3] - T(p_enu_.z());
+    const Eigen::Matrix<T, 3, 1> e = enu_error(q_k_ptr, t_k_ptr, x_a, p_k_point_, p_enu_);
     Eigen::Map<Eigen::Matrix<T, 3, 1>> residual(residual_ptr);
     residual = scale_.template cast<T>().cwiseProduct(e);
     return true;
