@@ -30,18 +30,13 @@ class GpsBiasedEnuFactor {
  public:
   GpsBiasedEnuFactor(const Eigen::Vector3d& p_k_point, const Eigen::Vector3d& p_enu,
                      double sigma_h, double sigma_v, double weight)
-      : p_k_point_(p_k_point),
-        p_enu_(p_enu),
-        scale_(std::sqrt(weight) / sigma_h, std::sqrt(weight) / sigma_h,
-               std::sqrt(weight) / sigma_v) {}
+      : fix_(p_k_point, p_enu, sigma_h, sigma_v, weight) {}
 
   template <typename T>
   bool operator()(const T* const q_k_ptr, const T* const t_k_ptr, const T* const x_a,
                   const T* const b, T* residual_ptr) const {
-    const Eigen::Matrix<T, 3, 1> e = enu_error(q_k_ptr, t_k_ptr, x_a, p_k_point_, p_enu_) +
-                                     Eigen::Map<const Eigen::Matrix<T, 3, 1>>(b);
-    Eigen::Map<Eigen::Matrix<T, 3, 1>> residual(residual_ptr);
-    residual = scale_.template cast<T>().cwiseProduct(e);
+    fix_.residual(q_k_ptr, t_k_ptr, x_a, Eigen::Matrix<T, 3, 1>(Eigen::Map<const Eigen::Matrix<T, 3, 1>>(b)),
+                  residual_ptr);
     return true;
   }
 
@@ -52,9 +47,7 @@ class GpsBiasedEnuFactor {
   }
 
  private:
-  Eigen::Vector3d p_k_point_;
-  Eigen::Vector3d p_enu_;
-  Eigen::Vector3d scale_;
+  GpsFixTerms fix_;
 };
 
 // Residual (3): diag(1/d) (b_cur - phi b_prev), d = s_b sqrt(1 - phi^2) per axis (the

@@ -38,21 +38,39 @@ Eigen::Matrix<T, 3, 1> enu_error(const T* const q_k_ptr, const T* const t_k_ptr,
   return e;
 }
 
+// What both GPS position factors know of a fix: the antenna in keyframe k's body frame, the fix
+// and the weighted inverse sigmas, sqrt(rho) diag(1/sigma_h, 1/sigma_h, 1/sigma_v).
+struct GpsFixTerms {
+  GpsFixTerms(const Eigen::Vector3d& p_k_point_in, const Eigen::Vector3d& p_enu_in, double sigma_h,
+              double sigma_v, double weight)
+      : p_k_point(p_k_point_in),
+        p_enu(p_enu_in),
+        scale(std::sqrt(weight) / sigma_h, std::sqrt(weight) / sigma_h, std::sqrt(weight) / sigma_v) {}
+
+  // residual = scale (e + offset), e = enu_error(...) above.
+  template <typename T>
+  void residual(const T* const q_k_ptr, const T* const t_k_ptr, const T* const x_a,
+                const Eigen::Matrix<T, 3, 1>& offset, T* residual_ptr) const {
+    const Eigen::Matrix<T, 3, 1> e = enu_error(q_k_ptr, t_k_ptr, x_a, p_k_point, p_enu) + offset;
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> residual(residual_ptr);
+    residual = scale.template cast<T>().cwiseProduct(e);
+  }
+
+  Eigen::Vector3d p_k_point;
+  Eigen::Vector3d p_enu;
+  Eigen::Vector3d scale;
+};
+
 class GpsEnuFactor {
  public:
   GpsEnuFactor(const Eigen::Vector3d& p_k_point, const Eigen::Vector3d& p_enu, double sigma_h,
                double sigma_v, double weight)
-      : p_k_point_(p_k_point),
-        p_enu_(p_enu),
-        scale_(std::sqrt(weight) / sigma_h, std::sqrt(weight) / sigma_h,
-               std::sqrt(weight) / sigma_v) {}
+      : fix_(p_k_point, p_enu, sigma_h, sigma_v, weight) {}
 
   template <typename T>
   bool operator()(const T* const q_k_ptr, const T* const t_k_ptr, const T* const x_a,
                   T* residual_ptr) const {
-    const Eigen::Matrix<T, 3, 1> e = enu_error(q_k_ptr, t_k_ptr, x_a, p_k_point_, p_enu_);
-    Eigen::Map<Eigen::Matrix<T, 3, 1>> residual(residual_ptr);
-    residual = scale_.template cast<T>().cwiseProduct(e);
+    fix_.residual(q_k_ptr, t_k_ptr, x_a, Eigen::Matrix<T, 3, 1>::Zero().eval(), residual_ptr);
     return true;
   }
 
@@ -63,9 +81,7 @@ class GpsEnuFactor {
   }
 
  private:
-  Eigen::Vector3d p_k_point_;
-  Eigen::Vector3d p_enu_;
-  Eigen::Vector3d scale_;
+  GpsFixTerms fix_;
 };
 
 }  // namespace afrlio::fusion::factors

@@ -13,7 +13,10 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "tests/run_tools/temp_dir.hpp"
 
 namespace afrlio::tools {
 
@@ -48,6 +51,32 @@ inline PolicyResults run_policies(const std::string& scenario, const std::vector
   }
   return r;
 }
+
+// A test suite over one scenario's policy runs, run once for all its tests: Config provides
+// `static const char* folder()` (the temporary folder's tag), `scenario()` and `runs()`.
+template <class Config>
+class PolicyRunsSuite : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir(Config::folder());
+    results_ = run_policies(Config::scenario(), Config::runs(), dir_->path());
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static double ape(const std::string& name) { return results_.ape(name); }
+  // Every run exited 0 and wrote a metrics.json that does not say failed.
+  static void expect_every_run_completes() {
+    for (const PolicyRun& r : Config::runs()) {
+      EXPECT_EQ(results_.status[r.name()], 0) << r.name();
+      ASSERT_TRUE(results_.metrics.count(r.name())) << r.name() << ": no metrics.json";
+      EXPECT_FALSE(results_.metrics[r.name()]["failed"].template get<bool>()) << r.name();
+    }
+  }
+  static inline TempDir* dir_ = nullptr;
+  static inline PolicyResults results_;
+};
 
 inline std::vector<std::pair<double, Eigen::Isometry3d>> read_tum(
     const std::filesystem::path& file) {

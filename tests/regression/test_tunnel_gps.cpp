@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "tests/regression/policy_runs.hpp"
-#include "tests/run_tools/temp_dir.hpp"
 
 namespace afrlio::tools {
 namespace {
@@ -19,28 +18,14 @@ const std::vector<PolicyRun> kRuns = {{"afrlio", "off"},      {"afrlio", "consta
                                       {"lio", "off"},          {"lrio", "off"},
                                       {"rio", "off"}};
 
-class TunnelGps : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir("regression_tunnel");
-    results_ = run_policies(kScenario, kRuns, dir_->path());
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  static double ape(const std::string& name) { return results_.ape(name); }
-  static inline TempDir* dir_ = nullptr;
-  static inline PolicyResults results_;
+struct TunnelGpsConfig {
+  static const char* folder() { return "regression_tunnel"; }
+  static const std::string& scenario() { return kScenario; }
+  static const std::vector<PolicyRun>& runs() { return kRuns; }
 };
+using TunnelGps = PolicyRunsSuite<TunnelGpsConfig>;
 
-TEST_F(TunnelGps, EveryRunCompletes) {
-  for (const PolicyRun& r : kRuns) {
-    EXPECT_EQ(results_.status[r.name()], 0) << r.name();
-    ASSERT_TRUE(results_.metrics.count(r.name())) << r.name() << ": no metrics.json";
-    EXPECT_FALSE(results_.metrics[r.name()]["failed"].get<bool>()) << r.name();
-  }
-}
+TEST_F(TunnelGps, EveryRunCompletes) { expect_every_run_completes(); }
 
 TEST_F(TunnelGps, AdaptiveGatesTheOutliersAndKeepsTheInliers) {
   ASSERT_TRUE(results_.metrics.count("afrlio_adaptive"));

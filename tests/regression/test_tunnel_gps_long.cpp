@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "tests/regression/policy_runs.hpp"
-#include "tests/run_tools/temp_dir.hpp"
 
 namespace afrlio::tools {
 namespace {
@@ -22,35 +21,22 @@ const std::vector<PolicyRun> kRuns = {{"afrlio", "off"},
                                       {"afrlio", "threshold"},
                                       {"afrlio", "adaptive"}};
 
-class LongTunnelGps : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir("regression_tunnel_long");
-    results_ = run_policies(kScenario, kRuns, dir_->path());
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  static inline TempDir* dir_ = nullptr;
-  static inline PolicyResults results_;
+struct LongTunnelGpsConfig {
+  static const char* folder() { return "regression_tunnel_long"; }
+  static const std::string& scenario() { return kScenario; }
+  static const std::vector<PolicyRun>& runs() { return kRuns; }
 };
+using LongTunnelGps = PolicyRunsSuite<LongTunnelGpsConfig>;
 
-TEST_F(LongTunnelGps, EveryRunCompletes) {
-  for (const PolicyRun& r : kRuns) {
-    EXPECT_EQ(results_.status[r.name()], 0) << r.name();
-    ASSERT_TRUE(results_.metrics.count(r.name())) << r.name() << ": no metrics.json";
-    EXPECT_FALSE(results_.metrics[r.name()]["failed"].get<bool>()) << r.name();
-  }
-}
+TEST_F(LongTunnelGps, EveryRunCompletes) { expect_every_run_completes(); }
 
 // Issue 7's gates: adaptive at most 0.5 x threshold and 0.2 x constant; the paper's ordering
 // Adaptive < Threshold < Constant (issue 8); the GPS never worse than none.
 TEST_F(LongTunnelGps, AdaptiveBeatsThresholdAndConstant) {
   ASSERT_EQ(results_.metrics.size(), kRuns.size());
-  const double off = results_.ape("afrlio_off"), constant = results_.ape("afrlio_constant");
-  const double threshold = results_.ape("afrlio_threshold");
-  const double adaptive = results_.ape("afrlio_adaptive");
+  const double off = ape("afrlio_off"), constant = ape("afrlio_constant");
+  const double threshold = ape("afrlio_threshold");
+  const double adaptive = ape("afrlio_adaptive");
   std::printf("[tunnel_gnss_long] APE off %.3f constant %.3f threshold %.3f adaptive %.3f m\n",
               off, constant, threshold, adaptive);
   // Measured (seed 15): off 0.999, constant 1.575, threshold 0.967, adaptive 0.181 m.
