@@ -28,6 +28,18 @@ struct IntervalMap {
   double t0;
 };
 
+// Node spacing of the interpolated map. Linear interpolation errs by at most h^2/8 max|y''| with
+// y'' ~ omega^2 range + |acceleration|: 4e-8 m at h = 50 us, 1 rad/s and 100 m, below a float's
+// resolution there (7.6e-6 m); 2000 exact maps per 0.1 s scan instead of one per point.
+// Sweeps longer than (kMaxNodes - 1) h (3.3 s) get proportionally wider spacing.
+constexpr double kNodeStep = 50e-6;
+constexpr std::size_t kMaxNodes = 65536;
+
+struct Node {
+  Eigen::Matrix3d A;  // LiDAR frame at the point's time -> LiDAR frame at the scan end
+  Eigen::Vector3d b;
+};
+
 }  // namespace
 
 void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& traj,
@@ -69,19 +81,36 @@ void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& traj,
     m.t0 = p.t;
   }
 
-  // Points come in firing order: walk the intervals with a cursor, search only when time jumps.
+  // The exact map y = A x + b (x in the LiDAR frame) at nodes kNodeStep apart from the first
+  // point's time, the intervals walked with a cursor; each point interpolates linearly between the
+  // two nodes around its time.
+  const double t_first = scan.t_start + static_cast<double>(tmin);
+  const double span = static_cast<double>(tmax) - static_cast<double>(tmin);
+  const double step = std::max(kNodeStep, span / double(kMaxNodes - 1));
+  const std::size_t n_nodes = std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(span / step)) + 1);
+  std::vector<Node> nodes(n_nodes);
   std::size_t k = k_first;
+  for (std::size_t j = 0; j < n_nodes; ++j) {
+    const double t = t_first + static_cast<double>(j) * step;
+    while (k < k_last && t >= poses[k + 1].t) ++k;
+    const IntervalMap& m = maps[k - k_first];
+    const double tau = t - m.t0;
+    const Eigen::Vector3d phi = m.w * tau;
+    const Eigen::Matrix3d A_body = m.M * so3_exp(phi);  // x_b -> y
+    nodes[j].A = A_body * R_bl;
+    nodes[j].b = A_body * t_bl + m.M * exp_gamma2_apply(phi, Eigen::Vector3d::Zero(), tau * tau, m.f) + m.c +
+                 tau * (m.d + tau * m.e);
+  }
+  const double inv_step = 1.0 / step;
   for (std::size_t i = 0; i < scan.points.size(); ++i) {
     const sensors::LidarPoint& p = scan.points[i];
     if (!finite(p)) continue;
-    const double t = scan.t_start + static_cast<double>(p.time);
-    while (k < k_last && t >= poses[k + 1].t) ++k;
-    while (k > k_first && t < poses[k].t) --k;
-    const IntervalMap& m = maps[k - k_first];
-    const double tau = t - m.t0;
-    const Eigen::Vector3d x_b = R_bl * Eigen::Vector3d(p.x, p.y, p.z) + t_bl;
-    const Eigen::Vector3d y =
-        m.M * exp_gamma2_apply(m.w * tau, x_b, tau * tau, m.f) + m.c + tau * (m.d + tau * m.e);
+    const double s = (static_cast<double>(p.time) - static_cast<double>(tmin)) * inv_step;
+    const std::size_t j = std::min(static_cast<std::size_t>(s), n_nodes - 2);
+    const double alpha = s - static_cast<double>(j);
+    const Eigen::Vector3d x(p.x, p.y, p.z);
+    const Eigen::Vector3d y0 = nodes[j].A * x + nodes[j].b;
+    const Eigen::Vector3d y = y0 + alpha * (nodes[j + 1].A * x + nodes[j + 1].b - y0);
     out[i].x = static_cast<float>(y.x());
     out[i].y = static_cast<float>(y.y());
     out[i].z = static_cast<float>(y.z());

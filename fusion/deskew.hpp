@@ -25,7 +25,8 @@ using PoseAtTime = std::function<Eigen::Isometry3d(double t)>;
 // Deskews scan into out (resized to the scan; same order and fields, only x, y, z change) in the
 // LiDAR frame at scan.t_end. Non-finite points pass through unchanged. The trajectory must cover
 // the scan's point times (extrapolation as PoseTrajectory allows); throws std::invalid_argument
-// otherwise. The PoseTrajectory overload is the fast path (no allocation per point).
+// otherwise. The PoseTrajectory overload is the fast path: the exact map at nodes 50 us apart,
+// linear in between (error below 1e-7 m at 100 m and 1 rad/s), no allocation per point.
 void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& trajectory,
                  const Eigen::Isometry3d& T_body_lidar, std::vector<sensors::LidarPoint>& out);
 void deskew_scan(const sensors::LidarScan& scan, const PoseAtTime& T_world_body,

@@ -35,6 +35,11 @@ class NormalEquations {
   // A scalar residual whose Jacobian is non-zero only in the pose block [dtheta dp] (6 columns):
   // the point-to-plane case, accumulated in 6x6 without touching the rest.
   void add_pose_row(double r, const Eigen::Matrix<double, 1, 6>& J_r_pose, double inv_variance);
+  // A block of `Rows` residuals whose Jacobian is non-zero only in the pose block (the radar
+  // point-to-distribution case): add() with H = [J_r_pose 0], in 6x6.
+  template <int Rows>
+  void add_pose_block(const Eigen::Matrix<double, Rows, 1>& r, const Eigen::Matrix<double, Rows, 6>& J_r_pose,
+                      const Eigen::Matrix<double, Rows, Rows>& R_inv);
   // `rows` residuals already reduced to their information H^T R^-1 H, gradient H^T R^-1 r and
   // cost r^T R^-1 r (a model that transforms another's normal equations,
   // fusion/well_conditioned_model.hpp). Skipped and counted in rejected() if not finite.
@@ -119,6 +124,21 @@ void NormalEquations::add(const Eigen::Matrix<double, Rows, 1>& r,
   const Eigen::Matrix<double, kStateDim, Rows> HtRinv = H.transpose() * R_inv;
   info_.noalias() += HtRinv * H;
   grad_.noalias() += HtRinv * r;
+  cost_ += r.dot(R_inv * r);
+  rows_ += Rows;
+}
+
+template <int Rows>
+void NormalEquations::add_pose_block(const Eigen::Matrix<double, Rows, 1>& r,
+                                     const Eigen::Matrix<double, Rows, 6>& J_r_pose,
+                                     const Eigen::Matrix<double, Rows, Rows>& R_inv) {
+  if (!r.allFinite() || !J_r_pose.allFinite() || !R_inv.allFinite()) {
+    ++rejected_;
+    return;
+  }
+  const Eigen::Matrix<double, 6, Rows> JtRinv = J_r_pose.transpose() * R_inv;
+  pose_info_.noalias() += JtRinv * J_r_pose;
+  pose_grad_.noalias() += JtRinv * r;
   cost_ += r.dot(R_inv * r);
   rows_ += Rows;
 }

@@ -116,7 +116,7 @@ void extract_features(std::span<const sensors::LidarPoint> points, const LidarFe
       const Eigen::Vector3d x(p.x, p.y, p.z);
       const double r = x.norm();
       const bool usable = x.allFinite() && r >= c.min_range && r <= c.max_range;
-      const double rho = std::hypot(x.x(), x.y());
+      const double rho = std::sqrt(x.x() * x.x() + x.y() * x.y());  // no overflow at LiDAR ranges; hypot costs 5x
       const bool contiguous =
           usable && !seg_x.empty() && x.head<2>().dot(last_xy) >= cos_gap * rho * last_rho &&
           std::abs(r - last_r) <= std::max(c.range_jump_abs, c.range_jump_rel * r);

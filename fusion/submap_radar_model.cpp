@@ -109,7 +109,6 @@ void RadarSubmapModel::linearize(const NavState& x, int iteration, NormalEquatio
   if (valid < config_.min_matches) return;
 
   Eigen::Matrix<double, 3, 6> J;
-  Eigen::Matrix<double, 3, kStateDim> H = Eigen::Matrix<double, 3, kStateDim>::Zero();
   for (std::size_t i = 0; i < points_.size(); ++i) {
     const Match& m = matches_[i];
     if (!m.valid) continue;
@@ -120,9 +119,8 @@ void RadarSubmapModel::linearize(const NavState& x, int iteration, NormalEquatio
     if (llt.info() != Eigen::Success) continue;
     const Eigen::Matrix3d info = llt.solve(Eigen::Matrix3d::Identity());
     if (!(r.dot(info * r) <= config_.chi2_gate)) continue;  // also NaN
-    H.leftCols<6>() = J;
     const Eigen::Matrix3d W = config_.information_scale * 0.5 * (info + info.transpose());
-    eq.add<3>(r, H, W);
+    eq.add_pose_block<3>(r, J, W);
     ++matched_;
   }
 }

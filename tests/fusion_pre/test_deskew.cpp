@@ -91,7 +91,7 @@ TEST(Deskew, ImuTrajectoryMatchesExactPoses) {
     const double err = max_error(c, fast, m);
     std::printf("%s motion: IMU deskew max error %.2e m, fast vs generic %.1e m\n",
                 general ? "general" : "circle", err, diff);
-    EXPECT_LT(diff, 1e-4);
+    EXPECT_LT(diff, 8e-6);  // interpolated between exact maps 50 us apart: about a float step at 40 m
     EXPECT_LT(err, general ? 2e-3 : 2e-4);
   }
 }
