@@ -40,6 +40,9 @@ void validate(const OdometryConfig& c) {
         "Odometry: doppler_readmit_after must be >= 0, doppler_readmit_max_sigma positive and "
         "doppler_readmit_max_inflation at least 1.");
   }
+  if (!(c.lidar_subspace_min_eigenvalue >= 0.0) || !(c.lidar_subspace_max_age >= 0.0)) {
+    throw std::invalid_argument("Odometry: lidar_subspace_min_eigenvalue and lidar_subspace_max_age must be >= 0.");
+  }
   if (!(c.doppler_chi2_gate > 0.0) || !(c.imu_gap_periods > 1.0) || !(c.max_stamp_lag >= 0.0)) {
     throw std::invalid_argument(
         "Odometry: doppler_chi2_gate must be positive, imu_gap_periods above 1 and max_stamp_lag >= 0.");

@@ -164,6 +164,9 @@ struct OdometryConfig {
   // out, and so do the next DegradationConfig::frames_to_recover frames after one.
   bool radar_mode_lidar_subspace = true;
   double lidar_subspace_min_eigenvalue = 0.01;
+  // The LiDAR scan's degenerate directions apply to radar frames up to this long after it (s):
+  // three LiDAR periods, so one late or skipped scan does not let the radar back along the axis.
+  double lidar_subspace_max_age = 0.3;
   RadarMatchConfig radar_match;
   // The Doppler ego velocity is used only if its innovation passes this chi-square gate
   // (3 dof, 99.9%) against the prediction; a frame dominated by moving targets fails it.

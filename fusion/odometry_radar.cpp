@@ -19,8 +19,6 @@ namespace {
 
 // Below this many radar-map points the frame's geometry is not matched (Doppler only).
 constexpr std::size_t kMinRadarMapPoints = 30;
-// The LiDAR's degenerate directions apply to radar frames up to this long after its scan (s).
-constexpr double kMaxDegenerateAge = 0.3;
 
 bool finite_point(const sensors::RadarPoint& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.doppler) &&
@@ -167,7 +165,7 @@ void Odometry::Impl::process_radar(const sensors::RadarScan& scan, RadarFrameRep
       radar_model.set_scan(radar_static, extrinsics.T_body_radar);
       models[0] = &radar_model;
       const bool project = config.method == Method::kAfrlio && mode == Mode::kRadar &&
-                           scene_degenerate.count > 0 && scan.t - scene_degenerate_t <= kMaxDegenerateAge;
+                           scene_degenerate.count > 0 && scan.t - scene_degenerate_t <= config.lidar_subspace_max_age;
       if (project) models[0] = &radar_well_conditioned.emplace(radar_model, scene_degenerate);
     }
     doppler.clear();

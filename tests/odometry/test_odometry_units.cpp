@@ -9,6 +9,7 @@
 #include "fusion/degradation_detector.hpp"
 #include "fusion/ieskf.hpp"
 #include "fusion/jacobian_check.hpp"
+#include "fusion/odometry.hpp"
 #include "fusion/odometry_imu_history.hpp"
 #include "fusion/odometry_lidar_model.hpp"
 #include "fusion/submap_radar_model.hpp"
@@ -236,6 +237,19 @@ TEST(ImuHistory, TrajectoryFollowsTheRecordedMotion) {
   ASSERT_TRUE(h.trajectory(0.8, 0.9, 0.2, traj));
   EXPECT_NEAR(traj.T_world_body(0.85).translation().x(), 1.7, 1e-9);
   EXPECT_NEAR(traj.T_world_body(0.95).translation().x(), 1.9, 1e-9);  // extrapolated
+}
+
+TEST(Odometry, RejectsBadConfig) {
+  EXPECT_NO_THROW(Odometry(OdometryConfig{}, Extrinsics{}));
+  OdometryConfig c;
+  c.lidar_subspace_max_age = -0.1;
+  EXPECT_THROW(Odometry(c, Extrinsics{}), std::invalid_argument);
+  c = OdometryConfig{};
+  c.lidar_subspace_min_eigenvalue = std::nan("");
+  EXPECT_THROW(Odometry(c, Extrinsics{}), std::invalid_argument);
+  c = OdometryConfig{};
+  c.degeneracy_stride = 0;
+  EXPECT_THROW(Odometry(c, Extrinsics{}), std::invalid_argument);
 }
 
 }  // namespace

@@ -23,10 +23,7 @@ void register_montecarlo(CLI::App& app, CommandResult& result) {
                     "and DIR/summary.json; a rerun into the same DIR skips the complete runs");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required();
   cmd->add_option("--runs", args->runs, "Number of runs (seeds)")->required();
-  cmd->add_option("--method", args->method, "afrlio | lio | rio | lrio (default afrlio)")
-      ->check(CLI::IsMember({"afrlio", "lio", "rio", "lrio"}));
-  cmd->add_option("--gps", args->gps, "adaptive | threshold | constant | off (default adaptive)")
-      ->check(CLI::IsMember({"adaptive", "threshold", "constant", "off"}));
+  add_method_and_gps_flags(*cmd, args->method, args->gps);
   add_batch_flags(*cmd, *args, "Output folder (default runs/<scenario>-montecarlo-<method>-<gps>)",
                   "Draw no images (runs and box plot)");
   set_batch_callback(*cmd, result, "montecarlo", [args] {

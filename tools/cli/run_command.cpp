@@ -30,10 +30,7 @@ void register_run(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand("run", "Simulate a scenario, feed every sensor to the fusion "
                                         "library and write a run folder");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required();
-  cmd->add_option("--method", args->method, "afrlio | lio | rio | lrio (default afrlio)")
-      ->check(CLI::IsMember({"afrlio", "lio", "rio", "lrio"}));
-  cmd->add_option("--gps", args->gps, "adaptive | threshold | constant | off (default adaptive)")
-      ->check(CLI::IsMember({"adaptive", "threshold", "constant", "off"}));
+  add_method_and_gps_flags(*cmd, args->method, args->gps);
   cmd->add_option("--seed", args->seed, "Seed (overrides the scenario's)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", args->out, "Run folder (default runs/<scenario>-<method>-<gps>-<seed>)");
