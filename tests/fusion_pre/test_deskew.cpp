@@ -96,6 +96,28 @@ TEST(Deskew, ImuTrajectoryMatchesExactPoses) {
   }
 }
 
+// A sweep longer than the interpolation's 65536 nodes at 50 us (3.3 s) spaces them wider; the
+// result must still match the per-point deskew of the same trajectory.
+TEST(Deskew, LongSweepMatchesThePerPointPath) {
+  const Motion m = test::wobble();
+  Case c = make_scan(m, 1.0);
+  const double stretch = 50.0;  // a 5 s sweep
+  for (auto& p : c.scan.points) p.time *= static_cast<float>(stretch);
+  c.scan.t_end = c.scan.t_start + stretch * (c.scan.t_end - c.scan.t_start);
+  const auto imu = test::imu_samples(m, 0.9, c.scan.t_end + 0.1, 200.0);
+  const PoseTrajectory traj = PoseTrajectory::from_imu(test::state_at(m, 1.0), imu, c.scan.t_end);
+  std::vector<sensors::LidarPoint> fast, generic;
+  deskew_scan(c.scan, traj, lidar_mount(), fast);
+  deskew_scan(c.scan, PoseAtTime(traj), lidar_mount(), generic);
+  ASSERT_EQ(fast.size(), generic.size());
+  double diff = 0.0;
+  for (std::size_t i = 0; i < fast.size(); ++i)
+    diff = std::max(diff, double((Eigen::Vector3f(fast[i].x, fast[i].y, fast[i].z) -
+                                  Eigen::Vector3f(generic[i].x, generic[i].y, generic[i].z)).norm()));
+  std::printf("5 s sweep: fast vs generic %.1e m\n", diff);
+  EXPECT_LT(diff, 8e-6);
+}
+
 TEST(Deskew, RadarFrameGoesToTheLidarTimeInTheRightDirection) {
   const Motion m = test::circle(6.0, 3.0);
   Eigen::Isometry3d T_body_radar = Eigen::Isometry3d::Identity();
