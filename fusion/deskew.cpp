@@ -18,27 +18,13 @@ void check_extrinsic(const Eigen::Isometry3d& T, const char* name) {
   if (!T.matrix().allFinite()) throw std::invalid_argument(std::string(name) + " is not finite");
 }
 
-// Per trajectory interval k, everything of
-//   y = R_lb R_e^T [R_k (Exp(w tau) x_b + tau^2 G2(w tau) f) + p_k + v_k tau + g tau^2/2 - p_e]
-//       - R_lb t_bl
-// that does not depend on the point: y = M (Exp(w tau) x_b + tau^2 G2(w tau) f) + c + d tau + e tau^2.
-struct IntervalMap {
-  Eigen::Matrix3d M;
-  Eigen::Vector3d w, f, c, d, e;
-  double t0;
-};
-
-// Node spacing of the interpolated map. Linear interpolation errs by at most h^2/8 max|y''| with
-// y'' ~ omega^2 range + |acceleration|: 4e-8 m at h = 50 us, 1 rad/s and 100 m, below a float's
-// resolution there (7.6e-6 m); 2000 exact maps per 0.1 s scan instead of one per point.
+// Node spacing of the interpolated map (each node from PoseTrajectory's exact pose). Linear
+// interpolation errs by at most h^2/8 max|y''| with y'' ~ omega^2 range + |acceleration|: 4e-8 m
+// at h = 50 us, 1 rad/s and 100 m, below a float's resolution there (7.6e-6 m); 2000 exact maps
+// per 0.1 s scan instead of one per point.
 // Sweeps longer than (kMaxNodes - 1) h (3.3 s) get proportionally wider spacing.
 constexpr double kNodeStep = 50e-6;
 constexpr std::size_t kMaxNodes = 65536;
-
-struct Node {
-  Eigen::Matrix3d A;  // LiDAR frame at the point's time -> LiDAR frame at the scan end
-  Eigen::Vector3d b;
-};
 
 }  // namespace
 
@@ -61,45 +47,22 @@ void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& traj,
   const std::size_t k_first = traj.interval(scan.t_start + tmin);
   const std::size_t k_last = traj.interval(scan.t_start + tmax);
 
-  const Eigen::Isometry3d T_we = traj.T_world_body(scan.t_end, k_end);
-  const Eigen::Matrix3d R_bl = T_body_lidar.linear();
-  const Eigen::Vector3d t_bl = T_body_lidar.translation();
-  const Eigen::Matrix3d A = R_bl.transpose() * T_we.linear().transpose();  // R_lb R_e^T
-  const Eigen::Vector3d c0 = -A * T_we.translation() - R_bl.transpose() * t_bl;
+  const Eigen::Isometry3d T_lidar_end_world = (traj.T_world_body(scan.t_end, k_end) * T_body_lidar).inverse();
 
+  // The exact map (LiDAR frame at the point's time -> at the scan end) at nodes
+  // kNodeStep apart from the first point's time, the intervals walked with a cursor; each point
+  // interpolates linearly between the two nodes around its time.
   const auto& poses = traj.poses();
-  std::vector<IntervalMap> maps(k_last - k_first + 1);
-  for (std::size_t k = k_first; k <= k_last; ++k) {
-    const ImuPose& p = poses[k];
-    IntervalMap& m = maps[k - k_first];
-    m.M = A * p.R_world_body;
-    m.w = p.w_body;
-    m.f = p.f_body;
-    m.c = A * p.p_world_body + c0;
-    m.d = A * p.v_world;
-    m.e = 0.5 * A * p.g_world;
-    m.t0 = p.t;
-  }
-
-  // The exact map y = A x + b (x in the LiDAR frame) at nodes kNodeStep apart from the first
-  // point's time, the intervals walked with a cursor; each point interpolates linearly between the
-  // two nodes around its time.
   const double t_first = scan.t_start + static_cast<double>(tmin);
   const double span = static_cast<double>(tmax) - static_cast<double>(tmin);
   const double step = std::max(kNodeStep, span / double(kMaxNodes - 1));
   const std::size_t n_nodes = std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(span / step)) + 1);
-  std::vector<Node> nodes(n_nodes);
+  std::vector<Eigen::Isometry3d> nodes(n_nodes);
   std::size_t k = k_first;
   for (std::size_t j = 0; j < n_nodes; ++j) {
     const double t = t_first + static_cast<double>(j) * step;
     while (k < k_last && t >= poses[k + 1].t) ++k;
-    const IntervalMap& m = maps[k - k_first];
-    const double tau = t - m.t0;
-    const Eigen::Vector3d phi = m.w * tau;
-    const Eigen::Matrix3d A_body = m.M * so3_exp(phi);  // x_b -> y
-    nodes[j].A = A_body * R_bl;
-    nodes[j].b = A_body * t_bl + m.M * exp_gamma2_apply(phi, Eigen::Vector3d::Zero(), tau * tau, m.f) + m.c +
-                 tau * (m.d + tau * m.e);
+    nodes[j] = T_lidar_end_world * traj.T_world_body(t, k) * T_body_lidar;
   }
   const double inv_step = 1.0 / step;
   for (std::size_t i = 0; i < scan.points.size(); ++i) {
@@ -109,8 +72,8 @@ void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& traj,
     const std::size_t j = std::min(static_cast<std::size_t>(s), n_nodes - 2);
     const double alpha = s - static_cast<double>(j);
     const Eigen::Vector3d x(p.x, p.y, p.z);
-    const Eigen::Vector3d y0 = nodes[j].A * x + nodes[j].b;
-    const Eigen::Vector3d y = y0 + alpha * (nodes[j + 1].A * x + nodes[j + 1].b - y0);
+    const Eigen::Vector3d y0 = nodes[j] * x;
+    const Eigen::Vector3d y = y0 + alpha * (nodes[j + 1] * x - y0);
     out[i].x = static_cast<float>(y.x());
     out[i].y = static_cast<float>(y.y());
     out[i].z = static_cast<float>(y.z());

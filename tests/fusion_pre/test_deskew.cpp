@@ -57,6 +57,15 @@ double max_error(const Case& c, const std::vector<sensors::LidarPoint>& out, con
   return worst;
 }
 
+// Largest distance between the same points of two deskewed scans.
+double max_difference(const std::vector<sensors::LidarPoint>& a, const std::vector<sensors::LidarPoint>& b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+    worst = std::max(worst, double((Eigen::Vector3f(a[i].x, a[i].y, a[i].z) -
+                                    Eigen::Vector3f(b[i].x, b[i].y, b[i].z)).norm()));
+  return worst;
+}
+
 TEST(Deskew, ExactPosesGiveTheSceneAtScanEnd) {
   const Motion m = test::circle(6.0, 3.0);  // 3 m/s, 0.5 rad/s
   const Case c = make_scan(m, 1.0);
@@ -84,10 +93,7 @@ TEST(Deskew, ImuTrajectoryMatchesExactPoses) {
     std::vector<sensors::LidarPoint> fast, generic;
     deskew_scan(c.scan, traj, lidar_mount(), fast);
     deskew_scan(c.scan, PoseAtTime(traj), lidar_mount(), generic);
-    double diff = 0.0;
-    for (std::size_t i = 0; i < fast.size(); ++i)
-      diff = std::max(diff, double((Eigen::Vector3f(fast[i].x, fast[i].y, fast[i].z) -
-                                    Eigen::Vector3f(generic[i].x, generic[i].y, generic[i].z)).norm()));
+    const double diff = max_difference(fast, generic);
     const double err = max_error(c, fast, m);
     std::printf("%s motion: IMU deskew max error %.2e m, fast vs generic %.1e m\n",
                 general ? "general" : "circle", err, diff);
@@ -110,10 +116,7 @@ TEST(Deskew, LongSweepMatchesThePerPointPath) {
   deskew_scan(c.scan, traj, lidar_mount(), fast);
   deskew_scan(c.scan, PoseAtTime(traj), lidar_mount(), generic);
   ASSERT_EQ(fast.size(), generic.size());
-  double diff = 0.0;
-  for (std::size_t i = 0; i < fast.size(); ++i)
-    diff = std::max(diff, double((Eigen::Vector3f(fast[i].x, fast[i].y, fast[i].z) -
-                                  Eigen::Vector3f(generic[i].x, generic[i].y, generic[i].z)).norm()));
+  const double diff = max_difference(fast, generic);
   std::printf("5 s sweep: fast vs generic %.1e m\n", diff);
   EXPECT_LT(diff, 8e-6);
 }
