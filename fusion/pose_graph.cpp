@@ -8,6 +8,8 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include "fusion/detail/pose_graph_impl.hpp"
 #include "fusion/factors/between_factor.hpp"
@@ -57,6 +59,7 @@ int PoseGraph::add_first_keyframe(const Eigen::Isometry3d& T_world_body) {
   }
   PoseBlock& b = impl_->blocks.emplace_back();
   impl_->gps.emplace_back();
+  impl_->residuals.emplace_back();
   impl_->increments.emplace_back();
   b.set(T_world_body);
   impl_->anchor_mean = b.get();
@@ -80,13 +83,15 @@ int PoseGraph::add_keyframe(const Eigen::Isometry3d& T_world_body_initial,
   PoseBlock& prev = impl_->blocks.back();
   PoseBlock& cur = impl_->blocks.emplace_back();
   impl_->gps.emplace_back();
+  impl_->residuals.emplace_back();
   impl_->increments.push_back({T_prev_cur, 0.5 * (Sigma_prev_cur + Sigma_prev_cur.transpose())});
   cur.set(T_world_body_initial);
   impl_->add_blocks(cur);
-  impl_->problem->AddResidualBlock(
+  const ceres::ResidualBlockId between = impl_->problem->AddResidualBlock(
       factors::BetweenFactor::Create(Eigen::Quaterniond(T_prev_cur.linear()),
                                      T_prev_cur.translation(), U),
       nullptr, prev.q, prev.t, cur.q, cur.t);
+  impl_->residuals[impl_->residuals.size() - 2].push_back(between);
   impl_->slide();
   return static_cast<int>(impl_->blocks.size()) - 1;
 }
@@ -145,24 +150,71 @@ void PoseGraph::add_gps_factor(int k, const Eigen::Vector3d& p_k_point,
     impl_->refresh_folded_block();
     return;
   }
-  impl_->problem->AddResidualBlock(
+  impl_->residuals[i].push_back(impl_->problem->AddResidualBlock(
       factors::GpsEnuFactor::Create(p_k_point, p_enu, sigma_h, sigma_v, weight), nullptr, b.q, b.t,
-      impl_->alignment);
+      impl_->alignment));
   impl_->gps[i].push_back(g);
 }
 
 std::optional<Eigen::Matrix3d> PoseGraph::translation_covariance(int k) const {
   if (!is_free(k)) return std::nullopt;
-  ceres::Covariance::Options options;
+  Impl& g = *impl_;
+  // The Jacobian of every residual of the problem with respect to its variable blocks, both in
+  // an order that depends on the graph alone: the keyframes oldest first (each q then t), the
+  // alignment last; the residuals by keyframe as they were added, then the anchor's prior and the
+  // folded fixes. (ceres::Covariance sorts the blocks by their addresses, which moved the result
+  // in its last bits from run to run.) Then Sigma = (J^T J)^-1 restricted to t_k, by a sparse
+  // Cholesky factorisation in that order: a chain, so no fill beyond the band and the alignment.
+  ceres::Problem::EvaluateOptions options;
   options.num_threads = 1;
-  ceres::Covariance covariance(options);
-  double* t = impl_->blocks[static_cast<std::size_t>(k)].t;
-  const std::vector<std::pair<const double*, const double*>> pairs = {{t, t}};
-  if (!covariance.Compute(pairs, impl_->problem.get())) return std::nullopt;
-  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> C;
-  if (!covariance.GetCovarianceBlock(t, t, C.data())) return std::nullopt;
+  int t_column = -1, columns = 0;
+  for (int i = g.first_in_problem; i < size(); ++i) {
+    // Also those of a constant keyframe (the gauge, a held anchor): its between-factor to the
+    // next keyframe and its fixes still constrain the free blocks.
+    for (const ceres::ResidualBlockId id : g.residuals[static_cast<std::size_t>(i)]) {
+      options.residual_blocks.push_back(id);
+    }
+    PoseBlock& b = g.blocks[static_cast<std::size_t>(i)];
+    if (g.problem->IsParameterBlockConstant(b.q)) continue;
+    if (i == k) t_column = columns + 3;
+    options.parameter_blocks.push_back(b.q);
+    options.parameter_blocks.push_back(b.t);
+    columns += 6;
+  }
+  if (g.has_alignment) {
+    std::vector<ceres::ResidualBlockId> on_alignment;
+    g.problem->GetResidualBlocksForParameterBlock(g.alignment, &on_alignment);
+    if (!on_alignment.empty()) options.parameter_blocks.push_back(g.alignment);
+  }
+  if (g.anchor_prior) options.residual_blocks.push_back(g.anchor_prior);
+  if (g.folded_block) options.residual_blocks.push_back(g.folded_block);
+  if (t_column < 0) return std::nullopt;
+  ceres::CRSMatrix J;
+  if (!g.problem->Evaluate(options, nullptr, nullptr, nullptr, &J)) return std::nullopt;
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(J.values.size());
+  for (int r = 0; r < J.num_rows; ++r) {
+    for (int e = J.rows[static_cast<std::size_t>(r)]; e < J.rows[static_cast<std::size_t>(r) + 1]; ++e) {
+      entries.emplace_back(r, J.cols[static_cast<std::size_t>(e)], J.values[static_cast<std::size_t>(e)]);
+    }
+  }
+  Eigen::SparseMatrix<double> Js(J.num_rows, J.num_cols);
+  Js.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::SparseMatrix<double> H = Js.transpose() * Js;
+  const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(H);
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  // Rank: ceres::Covariance's default test, a reciprocal condition number of at least 1e-14
+  // (estimated from the factor's diagonal, whose squares are H's pivots).
+  const Eigen::SparseMatrix<double> L = llt.matrixL();
+  const Eigen::VectorXd pivots = L.diagonal().array().square();
+  if (!(pivots.minCoeff() >= 1e-14 * pivots.maxCoeff())) return std::nullopt;
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(J.num_cols, 3);
+  for (int j = 0; j < 3; ++j) E(t_column + j, j) = 1.0;
+  const Eigen::MatrixXd X = llt.solve(E);
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  const Eigen::Matrix3d C = X.middleRows(t_column, 3);
   if (!C.allFinite()) return std::nullopt;
-  return Eigen::Matrix3d(C);
+  return C;
 }
 
 int PoseGraph::folded_gps_fixes() const {

@@ -81,8 +81,9 @@ class PoseGraph {
   void add_gps_factor(int k, const Eigen::Vector3d& p_k_point, const Eigen::Vector3d& p_enu,
                       double sigma_h, double sigma_v, double weight,
                       double t_fix = std::numeric_limits<double>::quiet_NaN());
-  // The marginal covariance of keyframe k's translation in the current solution (ceres::Covariance),
-  // or nothing when k is not free or the problem is rank deficient.
+  // The marginal covariance of keyframe k's translation in the current solution ((J^T J)^-1 at
+  // it, in an order fixed by the graph alone), or nothing when k is not free or the problem is
+  // rank deficient.
   std::optional<Eigen::Matrix3d> translation_covariance(int k) const;
   // Fixes kept only as the alignment's factor (their keyframes left the problem).
   int folded_gps_fixes() const;

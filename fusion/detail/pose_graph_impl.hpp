@@ -66,6 +66,13 @@ struct PoseGraph::Impl {
   // A deque keeps element addresses stable: Ceres holds pointers into the blocks.
   std::deque<PoseBlock> blocks;
   std::deque<std::vector<GpsRecord>> gps;  // per keyframe, while it is in the problem
+  // Per keyframe, while it is in the problem: the residual blocks whose oldest keyframe it is (the
+  // between-factor to the next keyframe, its GPS factors), in the order they were added. They
+  // leave the problem in that order (slide()) and are listed in it for the covariance
+  // (PoseGraph::translation_covariance): Ceres' own bookkeeping of a parameter block's residuals
+  // is a hash set of pointers, whose order (and with it the order of the problem's residuals, so
+  // the last bits of every solve) moved with the heap's addresses from run to run.
+  std::deque<std::vector<ceres::ResidualBlockId>> residuals;
   // Per keyframe k > 0: the measured increment from k - 1 and its covariance (the anchor's chain).
   struct Increment {
     Eigen::Isometry3d T_prev_cur = Eigen::Isometry3d::Identity();
@@ -195,7 +202,12 @@ struct PoseGraph::Impl {
       folded_any = folded_any || !gps[i].empty();
       gps[i].clear();
       gps[i].shrink_to_fit();
-      problem->RemoveParameterBlock(b.q);  // also removes the residual blocks that use it
+      // Every residual block on keyframe i: the between-factor from i - 1 left with i - 1, the
+      // anchor's prior is on a later keyframe.
+      for (const ceres::ResidualBlockId id : residuals[i]) problem->RemoveResidualBlock(id);
+      residuals[i].clear();
+      residuals[i].shrink_to_fit();
+      problem->RemoveParameterBlock(b.q);
       problem->RemoveParameterBlock(b.t);
       ++first_in_problem;
     }

@@ -5,6 +5,8 @@ find_package(Ceres REQUIRED)
 afrlio_add_test(NAME test_pose_graph_factors SOURCES test_pose_graph_factors.cpp
                 LIBS afrlio_fusion Ceres::ceres)
 afrlio_add_test(NAME test_pose_graph_window SOURCES test_pose_graph_window.cpp LIBS afrlio_fusion)
+afrlio_add_test(NAME test_pose_graph_covariance SOURCES test_pose_graph_covariance.cpp
+                LIBS afrlio_fusion)
 afrlio_add_test(NAME test_pose_graph_smoothing SOURCES test_pose_graph_smoothing.cpp
                 LIBS afrlio_fusion)
 afrlio_add_test(NAME test_gps_gate SOURCES test_gps_gate.cpp LIBS afrlio_fusion)
