@@ -24,3 +24,10 @@ afrlio_add_test(NAME test_run_tools_cli
   LABELS unit TIMEOUT 120)
 target_include_directories(test_run_tools_cli PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(test_run_tools_cli afrlio)
+
+afrlio_add_test(NAME test_run_determinism
+  SOURCES test_run_determinism.cpp
+  LIBS afrlio_tools
+  LABELS scenario TIMEOUT 120)
+target_include_directories(test_run_determinism PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(test_run_determinism afrlio)
