@@ -258,7 +258,7 @@ double Backend::statistic(const FixState& ref, const FixState& cur, bool fused_r
         .toDenseMatrix();
   };
   // The reference's own term: the raw fix's covariance, or for the graph's estimate its marginal
-  // covariance (ceres::Covariance, once per reference).
+  // covariance (PoseGraph::translation_covariance, once per reference).
   Eigen::Matrix3d Sigma_ref = Sigma_p(ref);
   if (fused_reference && !ref.raw_reference && ref.keyframe >= 0) {
     if (!ref.Sigma_fused) {

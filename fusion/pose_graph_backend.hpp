@@ -18,10 +18,11 @@
 // r averaged) instead of one raw fix, whose error (a mild multipath fix passing as normal) would
 // bias every test after it, across a whole tunnel. A = the odometry drift covariance from r to k
 // (buffered increments, grown over any gap) mapped through the lever arm and the velocity's
-// rotation + the graph's marginal covariance of p_ref (ceres::Covariance, once per reference;
-// capped by the fix's) + the fix's reported position covariance + the GPS and radar velocity
-// covariances + the heading uncertainty of the world frame (from the reference fixes' geometry)
-// acting on dp and v together: on consistent data lambda ~ chi2(6) (the unit test). ENU enters
+// rotation + the graph's marginal covariance of p_ref (PoseGraph::translation_covariance, once
+// per reference; capped by the fix's) + the fix's reported position covariance + the GPS and
+// radar velocity covariances + the heading uncertainty of the world frame (from the reference
+// fixes' geometry) acting on dp and v together: on consistent data lambda ~ chi2(6) (the unit
+// test). ENU enters
 // the world frame through the graph's current estimate of the alignment (refined by every fix:
 // pose_graph.hpp). The chain and step tests between two raw fixes use dp_GPS of the two fixes.
 //
