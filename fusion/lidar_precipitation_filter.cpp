@@ -54,20 +54,17 @@ void PrecipitationFilter::build_image(std::span<const sensors::LidarPoint> point
   const std::size_t n = points.size();
   ring_begin_.assign(kMaxRings + 1, 0);
   slot_.assign(n, kNone);
-  // Only points a candidate's search can reach: within max_range + R(max_range) of the sensor (a
-  // candidate is within max_range and R grows with the range). Leaving the others out changes no
-  // count: the points within a candidate's angle stay contiguous in time order, only fewer.
-  const double reach = (config_.max_range + search_radius(config_.max_range)) * 1.001;  // float margin
-  const auto reach2 = static_cast<float>(reach * reach);
-  auto in_image = [&](const sensors::LidarPoint& p) { return finite_xyz(p) && range2(p) <= reach2; };
   for (const sensors::LidarPoint& p : points) {
-    if (in_image(p)) ++ring_begin_[p.ring + 1u];
+    if (p.ring >= kMaxRings)
+      throw std::invalid_argument("PrecipitationFilter: a LiDAR point has ring " + std::to_string(p.ring) +
+                                  ", beyond the " + std::to_string(kMaxRings) + " rings it handles.");
+    if (finite_xyz(p)) ++ring_begin_[p.ring + 1u];
   }
   for (int k = 0; k < kMaxRings; ++k) ring_begin_[k + 1] += ring_begin_[k];
   order_.resize(ring_begin_[kMaxRings]);
   // Stable scatter by ring (ring_begin_[k] walks to the end of ring k, then is shifted back).
   for (std::size_t i = 0; i < n; ++i)
-    if (in_image(points[i])) order_[ring_begin_[points[i].ring]++] = static_cast<std::uint32_t>(i);
+    if (finite_xyz(points[i])) order_[ring_begin_[points[i].ring]++] = static_cast<std::uint32_t>(i);
   for (int k = kMaxRings; k > 0; --k) ring_begin_[k] = ring_begin_[k - 1];
   ring_begin_[0] = 0;
   entries_.resize(order_.size());
@@ -109,17 +106,9 @@ int PrecipitationFilter::count_in_ring(const sensors::LidarPoint& p, float radiu
 std::size_t PrecipitationFilter::classify(std::span<const sensors::LidarPoint> points,
                                           std::vector<std::uint8_t>& is_flake) {
   is_flake.assign(points.size(), 0);
-  const float max_r2 = static_cast<float>(config_.max_range * config_.max_range);
-  auto candidate = [&](const sensors::LidarPoint& p) {
-    return finite_xyz(p) && p.intensity <= config_.max_intensity && range2(p) <= max_r2;
-  };
-  for (const sensors::LidarPoint& p : points) {
-    if (p.ring >= kMaxRings)
-      throw std::invalid_argument("PrecipitationFilter: a LiDAR point has ring " + std::to_string(p.ring) +
-                                  ", beyond the " + std::to_string(kMaxRings) + " rings it handles.");
-  }
-  if (std::none_of(points.begin(), points.end(), candidate)) return 0;  // no image needed
+  if (points.empty()) return 0;
   build_image(points);
+  const float max_r2 = static_cast<float>(config_.max_range * config_.max_range);
   const int enough = config_.min_neighbours + 1;  // the point itself is in the image
   std::size_t n = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {

@@ -20,8 +20,7 @@
 // and among the firings within that azimuth, which are found per ring in time order (a spinning
 // sensor's azimuth grows with time; one return per laser and firing, the VLP-16's strongest-
 // return mode). About 7 firings either side on the point's own ring; the next rings only within
-// 3 m. The image holds only the points a candidate's search can reach (within max_range +
-// R(max_range)), and a scan without candidates builds none. Allocation-free once warm.
+// 3 m. Allocation-free once warm.
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
