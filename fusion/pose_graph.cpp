@@ -203,8 +203,8 @@ std::optional<Eigen::Matrix3d> PoseGraph::translation_covariance(int k) const {
   const Eigen::SparseMatrix<double> H = Js.transpose() * Js;
   const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(H);
   if (llt.info() != Eigen::Success) return std::nullopt;
-  // Rank: ceres::Covariance's default test, a reciprocal condition number of at least 1e-14
-  // (estimated from the factor's diagonal, whose squares are H's pivots).
+  // Rank deficient when a pivot of H (the factor's diagonal, squared) is below 1e-14 of the
+  // largest: the bound of ceres::Covariance's default min_reciprocal_condition_number.
   const Eigen::SparseMatrix<double> L = llt.matrixL();
   const Eigen::VectorXd pivots = L.diagonal().array().square();
   if (!(pivots.minCoeff() >= 1e-14 * pivots.maxCoeff())) return std::nullopt;

@@ -22,9 +22,9 @@
 // per reference; capped by the fix's) + the fix's reported position covariance + the GPS and
 // radar velocity covariances + the heading uncertainty of the world frame (from the reference
 // fixes' geometry) acting on dp and v together: on consistent data lambda ~ chi2(6) (the unit
-// test). ENU enters
-// the world frame through the graph's current estimate of the alignment (refined by every fix:
-// pose_graph.hpp). The chain and step tests between two raw fixes use dp_GPS of the two fixes.
+// test). ENU enters the world frame through the graph's current estimate of the alignment
+// (refined by every fix: pose_graph.hpp). The chain and step tests between two raw fixes use
+// dp_GPS of the two fixes.
 //
 // The fixes that gave the first alignment are tested against it once it exists: lambda = the
 // 3-DoF chi-square of the fix's residual under the fit (reported sigmas); below the 99.9% quantile
