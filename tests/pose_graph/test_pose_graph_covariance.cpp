@@ -47,14 +47,14 @@ TEST(PoseGraphCovariance, MatchesThePropagationAlongAChain) {
 }
 
 // A window that slides over fixes (the alignment in the problem, keyframes leaving it), built
-// twice with the heap laid out differently between the steps: every pose and covariance must
-// agree bit for bit. (ceres::Covariance orders its columns by the blocks' addresses, and Ceres
+// three times with the heap laid out differently between the steps: every pose, covariance and
+// smoothed pose must agree bit for bit. (ceres::Covariance orders its columns by the blocks' addresses, and Ceres
 // removes a leaving block's residuals in the order of a pointer-keyed hash set; both moved the
 // results in their last bits with the addresses, e.g. with the length of `afrlio run --out`.)
 TEST(PoseGraphCovariance, DoesNotDependOnWhereTheBlocksLie) {
   struct Result {
     std::vector<Eigen::Matrix3d> covariances;
-    std::vector<Eigen::Matrix4d> poses;
+    std::vector<Eigen::Matrix4d> poses, smoothed;
     int available = 0;
   };
   auto build = [](int spacing) {
@@ -84,6 +84,11 @@ TEST(PoseGraphCovariance, DoesNotDependOnWhereTheBlocksLie) {
       r.covariances.push_back(C ? *C : Eigen::Matrix3d::Zero());
       r.poses.push_back(graph->pose(k).matrix());
     }
+    // The final smoothing builds a problem of its own over every keyframe and fix.
+    GraphSolveSummary summary;
+    for (const Eigen::Isometry3d& T : graph->smoothed_poses(&summary)) r.smoothed.push_back(T.matrix());
+    EXPECT_GT(summary.iterations, 1);  // it solved, rather than handing back the window's poses
+    EXPECT_LT(summary.final_cost, summary.initial_cost);
     return r;
   };
   const Result a = build(37), b = build(211), c = build(5);
@@ -93,6 +98,12 @@ TEST(PoseGraphCovariance, DoesNotDependOnWhereTheBlocksLie) {
   for (std::size_t k = 0; k < a.poses.size(); ++k) {
     EXPECT_TRUE(a.covariances[k] == b.covariances[k] && a.covariances[k] == c.covariances[k]) << k;
     EXPECT_TRUE(a.poses[k] == b.poses[k] && a.poses[k] == c.poses[k]) << k;
+  }
+  ASSERT_EQ(a.smoothed.size(), 41u);
+  ASSERT_EQ(b.smoothed.size(), a.smoothed.size());
+  ASSERT_EQ(c.smoothed.size(), a.smoothed.size());
+  for (std::size_t k = 0; k < a.smoothed.size(); ++k) {
+    EXPECT_TRUE(a.smoothed[k] == b.smoothed[k] && a.smoothed[k] == c.smoothed[k]) << k;
   }
 }
 
