@@ -6,14 +6,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "fusion/state.hpp"
+
 namespace afrlio::fusion {
 namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return S;
-}
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
 
@@ -64,7 +60,7 @@ Coefficients coefficients(double theta2) {
 
 Eigen::Matrix3d so3_exp(const Eigen::Vector3d& phi) {
   const Coefficients k = coefficients(phi.squaredNorm());
-  const Eigen::Matrix3d K = skew(phi);
+  const Eigen::Matrix3d K = so3::hat(phi);
   return Eigen::Matrix3d::Identity() + k.c1 * K + k.c2 * K * K;
 }
 

@@ -8,21 +8,17 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "fusion/state.hpp"
+
 namespace afrlio::fusion {
 namespace {
-
-Eigen::Matrix3d hat(const Eigen::Vector3d& w) {
-  Eigen::Matrix3d W;
-  W << 0.0, -w.z(), w.y(), w.z(), 0.0, -w.x(), -w.y(), w.x(), 0.0;
-  return W;
-}
 
 // Ad(T) for the [dtheta; dp] order: T Exp(xi) T^-1 = Exp(Ad(T) xi).
 Matrix6d adjoint(const Eigen::Isometry3d& T) {
   Matrix6d Ad = Matrix6d::Zero();
   const Eigen::Matrix3d R = T.linear();
   Ad.topLeftCorner<3, 3>() = R;
-  Ad.bottomLeftCorner<3, 3>() = hat(T.translation()) * R;
+  Ad.bottomLeftCorner<3, 3>() = so3::hat(T.translation()) * R;
   Ad.bottomRightCorner<3, 3>() = R;
   return Ad;
 }
@@ -130,7 +126,7 @@ Matrix6d OdometryBuffer::drift_covariance(std::uint64_t from, std::uint64_t to) 
     const OdometrySample& prev = at(j - 1);
     const OdometrySample& cur = at(j);
     const Eigen::Vector3d dp = cur.T_odom_body.translation() - prev.T_odom_body.translation();
-    F.bottomLeftCorner<3, 3>() = -hat(dp);
+    F.bottomLeftCorner<3, 3>() = -so3::hat(dp);
     const Eigen::Matrix3d R = cur.T_odom_body.linear();
     G.topLeftCorner<3, 3>() = R;
     G.bottomRightCorner<3, 3>() = R;

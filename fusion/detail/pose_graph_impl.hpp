@@ -14,6 +14,7 @@
 #include "fusion/factors/pose_prior_factor.hpp"
 #include "fusion/pose_graph.hpp"
 #include "fusion/pose_graph_frames.hpp"
+#include "fusion/state.hpp"
 
 namespace afrlio::fusion {
 namespace pose_graph_detail {
@@ -145,7 +146,7 @@ struct PoseGraph::Impl {
       for (const GpsRecord& g : gps[a]) {
         const Eigen::Vector3d r = R_enu_world * (T_a * g.p_k_point) + t_enu_world - g.p_enu;
         Eigen::Matrix<double, 3, 6> H;
-        H.leftCols<3>() = -R_enu_world * T_a.linear() * skew(g.p_k_point);
+        H.leftCols<3>() = -R_enu_world * T_a.linear() * so3::hat(g.p_k_point);
         H.rightCols<3>() = R_enu_world * T_a.linear();
         const Eigen::Vector3d w(g.w_h, g.w_h, g.w_v);
         information += H.transpose() * w.asDiagonal() * H;
@@ -172,12 +173,6 @@ struct PoseGraph::Impl {
                                          anchor_mean.translation(),
                                          sqrt_information(anchor_sigma, "PoseGraph anchor prior")),
         nullptr, b.q, b.t);
-  }
-
-  static Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-    Eigen::Matrix3d S;
-    S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-    return S;
   }
 
   // Slide the window: keep `window` free keyframes and the anchor before them, held constant or

@@ -10,15 +10,10 @@
 #include <Eigen/Geometry>
 
 #include "fusion/pose_graph.hpp"
+#include "fusion/state.hpp"
 
 namespace afrlio::fusion {
 namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return S;
-}
 
 // From the gauge through two steps of L along x, no fixes: t_1 carries the first step's
 // translation noise; t_2 both steps' and keyframe 1's heading error over the lever arm L:
@@ -41,7 +36,7 @@ TEST(PoseGraphCovariance, MatchesThePropagationAlongAChain) {
   ASSERT_TRUE(C1 && C2);
   const Eigen::Matrix3d S_p = d.tail<3>().asDiagonal(), S_theta = d.head<3>().asDiagonal();
   const Eigen::Vector3d p(L, 0.0, 0.0);
-  const Eigen::Matrix3d C2_expected = 2.0 * S_p + skew(p) * S_theta * skew(p).transpose();
+  const Eigen::Matrix3d C2_expected = 2.0 * S_p + so3::hat(p) * S_theta * so3::hat(p).transpose();
   EXPECT_LT((*C1 - S_p).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((*C2 - C2_expected).cwiseAbs().maxCoeff(), 1e-12) << *C2;
 }
