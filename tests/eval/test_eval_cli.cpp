@@ -1,7 +1,6 @@
 // End to end: the built `afrlio eval` on hand-made TUM files, its JSON, its table, its help, and
 // exit status 2 with a one-line "file:line" message on every malformed input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,10 +8,10 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "tests/eval/temp_dir.hpp"
+#include "tests/shell_command.hpp"
 
 namespace {
 
@@ -23,23 +22,17 @@ struct CliRun {
   std::string out, err;
 };
 
-std::string slurp(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using afrlio::test_support::read_file;
 
 CliRun afrlio(const TempDir& dir, const std::string& args) {
   const auto out = dir.path() / "stdout.txt";
   const auto err = dir.path() / "stderr.txt";
   const std::string command = std::string("\"") + AFRLIO_BINARY + "\" " + args + " > \"" +
                               out.string() + "\" 2> \"" + err.string() + "\" < /dev/null";
-  const int status = std::system(command.c_str());
   CliRun run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = slurp(out);
-  run.err = slurp(err);
+  run.exit_code = afrlio::test_support::shell_status(command);
+  run.out = read_file(out);
+  run.err = read_file(err);
   return run;
 }
 

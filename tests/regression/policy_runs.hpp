@@ -1,10 +1,8 @@
 #pragma once
 // Shared by the GPS regressions: `afrlio run` once per (method, GPS policy) on one scenario, the
 // run folders' metrics.json, and the largest step the back end's correction made.
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -17,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/run_tools/temp_dir.hpp"
+#include "tests/shell_command.hpp"
 
 namespace afrlio::tools {
 
@@ -44,8 +43,7 @@ inline PolicyResults run_policies(const std::string& scenario, const std::vector
     const std::string cmd = std::string(AFRLIO_BINARY) + " run " + scenario + " --method " +
                             run.method + " --gps " + run.gps + " --no-render --quiet --out " +
                             out.string() + " 2> " + out.string() + ".log";
-    const int raw = std::system(cmd.c_str());
-    r.status[run.name()] = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.status[run.name()] = test_support::shell_status(cmd);
     std::ifstream in(out / "metrics.json");
     if (in) r.metrics[run.name()] = nlohmann::json::parse(in);
   }

@@ -4,9 +4,6 @@
 // degradation interval. Each figure is read from the run's metrics.json.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <string>
@@ -14,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/run_tools/temp_dir.hpp"
+#include "tests/shell_command.hpp"
 
 namespace afrlio::tools {
 namespace {
@@ -29,8 +27,7 @@ class SmokeTable : public ::testing::Test {
       const std::string cmd = std::string(AFRLIO_BINARY) + " run " + kScenario + " --method " +
                               method + " --gps off --seed 17 --no-render --quiet --out " +
                               out.string() + " 2> " + (dir_->path() / method).string() + ".log";
-      const int raw = std::system(cmd.c_str());
-      status_[method] = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+      status_[method] = test_support::shell_status(cmd);
       std::ifstream in(out / "metrics.json");
       if (in) metrics_[method] = nlohmann::json::parse(in);
     }

@@ -3,12 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "tests/render/run_folder.hpp"
+#include "tests/shell_command.hpp"
 
 namespace afrlio::tests {
 namespace {
@@ -20,14 +19,10 @@ struct Result {
 
 Result run_afrlio(const std::string& args, const std::filesystem::path& dir) {
   const std::filesystem::path err_file = dir / "stderr.txt";
-  const std::string cmd = std::string(AFRLIO_BINARY) + " " + args + " > /dev/null 2> " + err_file.string();
-  const int raw = std::system(cmd.c_str());
   Result r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream in(err_file);
-  std::ostringstream s;
-  s << in.rdbuf();
-  r.err = s.str();
+  r.status = test_support::shell_status(std::string(AFRLIO_BINARY) + " " + args + " > /dev/null 2> " +
+                                        err_file.string());
+  r.err = test_support::read_file(err_file);
   return r;
 }
 
@@ -62,13 +57,7 @@ TEST(RenderCli, BadInputExitsTwoNamingTheFile) {
 
   // A malformed file: the sentence names the file, its line and the column.
   write_run_folder(run, cfg);
-  std::string timeline;
-  {
-    std::ifstream in(run / "timeline.csv");
-    std::ostringstream s;
-    s << in.rdbuf();
-    timeline = s.str();
-  }
+  std::string timeline = test_support::read_file(run / "timeline.csv");
   const std::size_t third_line = timeline.find('\n', timeline.find('\n') + 1) + 1;
   timeline.replace(timeline.find(",lidar,", third_line), 7, ",sonar,");
   write_text(run / "timeline.csv", timeline);

@@ -2,14 +2,11 @@
 // few simulated seconds: the output files and keys, resume, and the bad-input exits.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "tests/run_tools/temp_dir.hpp"
+#include "tests/shell_command.hpp"
 #include "tools/run/run_folder.hpp"
 
 namespace afrlio::tools {
@@ -23,19 +20,13 @@ struct Result {
   std::string out, err;
 };
 
-std::string slurp(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::read_file;
 
 Result afrlio(const std::string& args, const TempDir& dir) {
   const auto out = dir.path() / "stdout.txt", err = dir.path() / "stderr.txt";
-  const std::string cmd = std::string(AFRLIO_BINARY) + " " + args + " > " + out.string() +
-                          " 2> " + err.string();
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+  const int status = test_support::shell_status(std::string(AFRLIO_BINARY) + " " + args + " > " + out.string() +
+                                                " 2> " + err.string());
+  return {status, read_file(out), read_file(err)};
 }
 
 nlohmann::json read_json(const std::filesystem::path& file) {
@@ -129,7 +120,7 @@ TEST(CompareCli, WritesTheTablesOfEveryConfiguration) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
   EXPECT_NE(r.out.find("| | LIO | RIO | LRIO | AF-RLIO |"), std::string::npos) << r.out;
-  EXPECT_EQ(slurp(out / "compare.md"), r.out);
+  EXPECT_EQ(read_file(out / "compare.md"), r.out);
   const auto j = read_json(out / "compare.json");
   ASSERT_EQ(j["configurations"].size(), 7u);
   for (const auto& c : j["configurations"]) {

@@ -4,32 +4,21 @@
 // tunnel_gnss's estimate.tum took three values with the length of --out.)
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "tests/run_tools/temp_dir.hpp"
+#include "tests/shell_command.hpp"
 #include "tools/run/run_folder.hpp"
 
 namespace afrlio::tools {
 namespace {
 
-std::string slurp(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::read_file;
 
 int run(const std::string& env, const std::filesystem::path& out) {
-  const std::string cmd = env + " " + std::string(AFRLIO_BINARY) + " run " + AFRLIO_SOURCE_DIR +
-                          "/scenarios/tunnel_gnss.yaml --seed 15 --duration 40 --no-render --quiet --out " +
-                          out.string() + " > /dev/null 2>&1";
-  const int raw = std::system(cmd.c_str());
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return test_support::shell_status(env + " " + std::string(AFRLIO_BINARY) + " run " + AFRLIO_SOURCE_DIR +
+                                    "/scenarios/tunnel_gnss.yaml --seed 15 --duration 40 --no-render --quiet --out " +
+                                    out.string() + " > /dev/null 2>&1");
 }
 
 // The GPS outliers of the tunnel's portals, the gate, the sliding window, the covariance of the
@@ -42,7 +31,7 @@ TEST(RunDeterminism, SameSeedSameBytesWhateverTheThreadsAndTheFolder) {
   ASSERT_EQ(run("AFRLIO_THREADS=2", b), 0);
   ASSERT_TRUE(run_folder_complete(a) && run_folder_complete(b));
   for (const char* file : {"estimate.tum", "online.tum", "odometry.tum", "gps.csv", "timeline.csv"}) {
-    const std::string x = slurp(a / file), y = slurp(b / file);
+    const std::string x = read_file(a / file), y = read_file(b / file);
     EXPECT_FALSE(x.empty()) << file;
     EXPECT_TRUE(x == y) << file << " differs";
   }
