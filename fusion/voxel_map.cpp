@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -42,6 +43,15 @@ constexpr std::array<RingOneOrder, 8> make_ring_one_orders() {
   return orders;
 }
 constexpr std::array<RingOneOrder, 8> kRingOneOrders = make_ring_one_orders();
+
+// The smallest float x such that every float d <= b (b > 0, not NaN) has d < x: the next float up
+// from the largest float not above b (+inf past the float range).
+float float_above(double b) {
+  if (!(b < static_cast<double>(std::numeric_limits<float>::max()))) return std::numeric_limits<float>::infinity();
+  float f = static_cast<float>(b);  // the nearest; one down if that is above b
+  if (static_cast<double>(f) > b) f = std::bit_cast<float>(std::bit_cast<std::uint32_t>(f) - 1u);
+  return std::bit_cast<float>(std::bit_cast<std::uint32_t>(f) + 1u);  // FLT_MAX's is +inf
+}
 
 }  // namespace
 
@@ -161,6 +171,9 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
   const Eigen::Vector3f qf = query.cast<float>();
   const double max_d2 = max_distance * max_distance;
   double bound = max_d2;  // squared distance of the k-th found, or max_d2 until k are found
+  // The same test on a point's float distance as one comparison: until k are found, d2 <= max_d2
+  // (d2 below the next float up from the largest float not above max_d2); then d2 below the k-th.
+  float accept_below = float_above(max_d2);
 
   // Distance from the query to the faces of its own cell: ring s >= 1 is at least
   // (s - 1) * cell_size + gap away.
@@ -186,14 +199,17 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
   const double* t1 = table[1].data() + kTabled;
   const double* t2 = table[2].data() + kTabled;
 
-  // The found points, sorted: squared distances in out, the points by address until the end.
+  // The found points, sorted: their squared distances after a sentinel (-inf: the insertion's
+  // shift loop needs no index test), the points by address; both copied to out at the end.
   std::array<const Eigen::Vector3f*, Neighbours::kMax> found;
-  auto& sd = out.squared_distances;
+  std::array<float, Neighbours::kMax + 1> sd_sentinel;
+  sd_sentinel[0] = -std::numeric_limits<float>::infinity();
+  float* const sd = sd_sentinel.data() + 1;
   // Inserts (p, d2) after the entries not farther, keeping at most k (ties: first found first).
   auto insert_sorted = [&](const Eigen::Vector3f* p, float d2) {
     int i = std::min(out.count, k - 1);
     if (out.count < k) ++out.count;
-    while (i > 0 && sd[i - 1] > d2) {
+    while (sd[i - 1] > d2) {
       sd[i] = sd[i - 1];
       found[i] = found[i - 1];
       --i;
@@ -210,9 +226,9 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
     const Eigen::Vector3f* base = &pool_[static_cast<std::size_t>(ref->slot) * capacity_];
     for (std::uint32_t i = 0; i < ref->count; ++i) {
       const float d2 = (base[i] - qf).squaredNorm();
-      if (d2 <= bound && (out.count < k || d2 < sd[k - 1])) {
+      if (d2 < accept_below) {
         insert_sorted(base + i, d2);
-        if (out.count == k) bound = sd[k - 1];
+        if (out.count == k) bound = accept_below = sd[k - 1];
       }
     }
   };
@@ -227,7 +243,10 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
   for (const auto& d : order.block) {
     if (t0[d[0]] + t1[d[1]] + t2[d[2]] <= bound) visit(d[0], d[1], d[2]);
   }
-  if (gap * gap <= bound) {
+  // Every other ring-1 cell lies across a face of the query's cell on the far side of its centre
+  // along some axis: none is within reach while all three far faces are out of it.
+  auto far_slab = [&](const double* t, int axis) { return t[(side_index >> axis) & 1 ? -1 : 1]; };
+  if (std::min({far_slab(t0, 0), far_slab(t1, 1), far_slab(t2, 2)}) <= bound) {
     for (const auto& d : order.rest) {
       if (t0[d[0]] + t1[d[1]] + t2[d[2]] <= bound) visit(d[0], d[1], d[2]);
     }
@@ -255,7 +274,10 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
       }
     }
   }
-  for (int i = 0; i < out.count; ++i) out.points[i] = *found[i];
+  for (int i = 0; i < out.count; ++i) {
+    out.points[i] = *found[i];
+    out.squared_distances[i] = sd[i];
+  }
 }
 
 std::size_t VoxelMap::remove_outside(const Eigen::Vector3d& center, double half_extent) {

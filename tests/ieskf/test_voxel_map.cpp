@@ -137,6 +137,29 @@ TEST(VoxelMap, KnnIsThePrefixOfAWiderSearch) {
 
 // VoxelKey::coords floors without std::floor: it must agree with it everywhere, at integers,
 // just below them, at -0, far out, and reject what cannot be packed.
+// The search radius bounds the points' float squared distances compared in double: a point on
+// it counts, one beyond it by far less than a float's step does not.
+TEST(VoxelMap, KnnRadiusIsInclusiveToTheLastBit) {
+  VoxelMap map(VoxelMapConfig{0.01});
+  const Eigen::Vector3d p(0.3, 0.0, 0.0), q(-0.3, 0.0, 0.0), far(0.0, 0.7, 0.0);
+  map.insert(std::vector<Eigen::Vector3d>{p, q, far});
+  const float d2 = p.cast<float>().squaredNorm();
+  ASSERT_EQ(d2, q.cast<float>().squaredNorm());
+  Neighbours nb;
+  const double exact = std::sqrt(static_cast<double>(d2));
+  for (const double r : {exact, std::nextafter(exact, 1.0), 0.5}) {
+    map.knn(Eigen::Vector3d::Zero(), 3, r, nb);
+    ASSERT_EQ(nb.count, r * r >= d2 ? 2 : 0) << r;
+    for (int i = 0; i < nb.count; ++i) EXPECT_EQ(nb.squared_distances[i], d2);
+  }
+  // A bound 2e-12 below the float distance (far below a float's step, 6e-8) leaves both out.
+  map.knn(Eigen::Vector3d::Zero(), 3, exact * (1.0 - 1e-12), nb);
+  EXPECT_EQ(nb.count, 0);
+  map.knn(Eigen::Vector3d::Zero(), 3, 1.0, nb);
+  ASSERT_EQ(nb.count, 3);
+  EXPECT_EQ(nb.squared_distances[2], far.cast<float>().squaredNorm());
+}
+
 TEST(VoxelKey, CoordsAreTheFloor) {
   const double inv = 2.0;  // 0.5 m voxels
   std::vector<double> xs = {0.0, -0.0, 0.25, -0.25, 0.5, -0.5, 1.0, -1.0, 1e-300, -1e-300, 7.75, -7.75};
