@@ -217,9 +217,8 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
     sd[i] = d2;
     found[i] = p;
   };
-  // Visits the cell at offset (dx, dy, dz), given that its box distance is within the bound.
-  auto visit = [&](int dx, int dy, int dz) {
-    const std::uint64_t key = VoxelKey::pack(*centre_cell + Eigen::Vector3i(dx, dy, dz));
+  // Visits the cell of the key, given that its box distance is within the bound.
+  auto visit_key = [&](std::uint64_t key) {
     if (!maybe_present(key)) return;
     const CellRef* ref = index_.find(key);
     if (ref == nullptr) return;
@@ -232,6 +231,15 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
       }
     }
   };
+  auto visit = [&](int dx, int dy, int dz) { visit_key(VoxelKey::pack(*centre_cell + Eigen::Vector3i(dx, dy, dz))); };
+  // Ring 1's keys by addition: each packed field of the centre, c + 2^20 with |c| < 2^20 - 1
+  // (VoxelKey::coords), stays within 1..2^21 - 1 by one step either way, so no field carries
+  // into the next and the sum is the packed key of the neighbour.
+  const std::uint64_t centre_key = VoxelKey::pack(*centre_cell);
+  auto visit_ring_one = [&](const std::array<std::int8_t, 3>& d) {
+    const std::int64_t step = std::int64_t{d[0]} + (std::int64_t{d[1]} << 21) + (std::int64_t{d[2]} << 42);
+    visit_key(centre_key + static_cast<std::uint64_t>(step));
+  };
 
   // The query's own cell and the 7 neighbours on its side of the cell centre first: they hold
   // the nearest points, so the box test prunes most of the remaining ring-1 cells unlooked-up.
@@ -241,14 +249,14 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
   for (int i = 0; i < 3; ++i) side_index |= query[i] - lo[i] >= 0.5 * cell_size_ ? (1 << i) : 0;
   const RingOneOrder& order = kRingOneOrders[side_index];
   for (const auto& d : order.block) {
-    if (t0[d[0]] + t1[d[1]] + t2[d[2]] <= bound) visit(d[0], d[1], d[2]);
+    if (t0[d[0]] + t1[d[1]] + t2[d[2]] <= bound) visit_ring_one(d);
   }
   // Every other ring-1 cell lies across a face of the query's cell on the far side of its centre
   // along some axis: none is within reach while all three far faces are out of it.
   auto far_slab = [&](const double* t, int axis) { return t[(side_index >> axis) & 1 ? -1 : 1]; };
   if (std::min({far_slab(t0, 0), far_slab(t1, 1), far_slab(t2, 2)}) <= bound) {
     for (const auto& d : order.rest) {
-      if (t0[d[0]] + t1[d[1]] + t2[d[2]] <= bound) visit(d[0], d[1], d[2]);
+      if (t0[d[0]] + t1[d[1]] + t2[d[2]] <= bound) visit_ring_one(d);
     }
   }
   for (int s = 2;; ++s) {

@@ -21,13 +21,13 @@ struct VoxelKey {
     Eigen::Vector3i c;
     for (int i = 0; i < 3; ++i) {
       // std::floor without SSE4.1 is a library call, and this runs for every scan point and
-      // every kNN query: truncation, one down for a negative non-integer (exact below 2^52).
+      // every kNN query: truncation, one down for a negative non-integer. |floor(x)| < kLimit
+      // exactly when 1 - kLimit <= x < kLimit (tested first: also NaN, and the cast is in range).
       const double x = p[i] * inv_size;
-      if (!(std::abs(x) < 4503599627370496.0)) return std::nullopt;  // 2^52; also NaN
-      double v = static_cast<double>(static_cast<std::int64_t>(x));
-      if (v > x) v -= 1.0;
-      if (!(std::abs(v) < static_cast<double>(kLimit))) return std::nullopt;
-      c[i] = static_cast<int>(v);
+      if (!(x >= 1.0 - static_cast<double>(kLimit) && x < static_cast<double>(kLimit))) return std::nullopt;
+      int v = static_cast<int>(x);
+      if (static_cast<double>(v) > x) --v;
+      c[i] = v;
     }
     return c;
   }
