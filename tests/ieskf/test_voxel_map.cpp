@@ -135,8 +135,6 @@ TEST(VoxelMap, KnnIsThePrefixOfAWiderSearch) {
   }
 }
 
-// VoxelKey::coords floors without std::floor: it must agree with it everywhere, at integers,
-// just below them, at -0, far out, and reject what cannot be packed.
 // The search radius bounds the points' float squared distances compared in double: a point on
 // it counts, one beyond it by far less than a float's step does not.
 TEST(VoxelMap, KnnRadiusIsInclusiveToTheLastBit) {
@@ -160,6 +158,8 @@ TEST(VoxelMap, KnnRadiusIsInclusiveToTheLastBit) {
   EXPECT_EQ(nb.squared_distances[2], far.cast<float>().squaredNorm());
 }
 
+// VoxelKey::coords floors without std::floor: it must agree with it everywhere, at integers,
+// just below them, at -0, far out, and reject what cannot be packed.
 TEST(VoxelKey, CoordsAreTheFloor) {
   const double inv = 2.0;  // 0.5 m voxels
   std::vector<double> xs = {0.0, -0.0, 0.25, -0.25, 0.5, -0.5, 1.0, -1.0, 1e-300, -1e-300, 7.75, -7.75};
@@ -184,6 +184,11 @@ TEST(VoxelKey, CoordsAreTheFloor) {
   EXPECT_FALSE(VoxelKey::coords(Eigen::Vector3d(0.5 * limit, 0.0, 0.0), inv).has_value());
   EXPECT_FALSE(VoxelKey::coords(Eigen::Vector3d(-0.5 * limit - 0.25, 0.0, 0.0), inv).has_value());
   EXPECT_TRUE(VoxelKey::coords(Eigen::Vector3d(-0.5 * limit + 0.75, 0.0, 0.0), inv).has_value());
+  // The edges of the range test itself: x * inv = 1 - kLimit is in, 0.5 below it out, just under
+  // kLimit in.
+  EXPECT_TRUE(VoxelKey::coords(Eigen::Vector3d(-0.5 * limit + 0.5, 0.0, 0.0), inv).has_value());
+  EXPECT_FALSE(VoxelKey::coords(Eigen::Vector3d(-0.5 * limit + 0.25, 0.0, 0.0), inv).has_value());
+  EXPECT_TRUE(VoxelKey::coords(Eigen::Vector3d(std::nextafter(0.5 * limit, 0.0), 0.0, 0.0), inv).has_value());
   const double inf = std::numeric_limits<double>::infinity();
   for (double bad : {std::nan(""), inf, -inf, 1e300, -1e300}) {
     EXPECT_FALSE(VoxelKey::coords(Eigen::Vector3d(0.0, bad, 0.0), inv).has_value()) << bad;
