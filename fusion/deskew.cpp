@@ -26,34 +26,30 @@ void check_extrinsic(const Eigen::Isometry3d& T, const char* name) {
 constexpr double kNodeStep = 50e-6;
 constexpr std::size_t kMaxNodes = 65536;
 
-}  // namespace
-
-void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& traj,
-                 const Eigen::Isometry3d& T_body_lidar, std::vector<sensors::LidarPoint>& out) {
-  check_extrinsic(T_body_lidar, "deskew_scan: T_body_lidar");
-  if (traj.empty()) throw std::invalid_argument("deskew_scan: the trajectory is empty");
-  out.assign(scan.points.begin(), scan.points.end());
-  if (scan.points.empty()) return;
+// Both PoseTrajectory overloads: the points' x, y, z in place (stamps relative to t_start).
+void deskew_in_place(std::span<sensors::LidarPoint> points, double t_start, double t_end,
+                     const PoseTrajectory& traj, const Eigen::Isometry3d& T_body_lidar) {
+  if (points.empty()) return;
 
   // Range check once: the earliest and latest point times must be inside the trajectory.
   float tmin = std::numeric_limits<float>::infinity(), tmax = -tmin;
-  for (const auto& p : scan.points) {
+  for (const auto& p : points) {
     if (!finite(p)) continue;
     tmin = std::min(tmin, p.time);
     tmax = std::max(tmax, p.time);
   }
-  const std::size_t k_end = traj.interval(scan.t_end);
+  const std::size_t k_end = traj.interval(t_end);
   if (!(tmin <= tmax)) return;  // nothing finite
-  const std::size_t k_first = traj.interval(scan.t_start + tmin);
-  const std::size_t k_last = traj.interval(scan.t_start + tmax);
+  const std::size_t k_first = traj.interval(t_start + tmin);
+  const std::size_t k_last = traj.interval(t_start + tmax);
 
-  const Eigen::Isometry3d T_lidar_end_world = (traj.T_world_body(scan.t_end, k_end) * T_body_lidar).inverse();
+  const Eigen::Isometry3d T_lidar_end_world = (traj.T_world_body(t_end, k_end) * T_body_lidar).inverse();
 
   // The exact map (LiDAR frame at the point's time -> at the scan end) at nodes
   // kNodeStep apart from the first point's time, the intervals walked with a cursor; each point
   // interpolates linearly between the two nodes around its time.
   const auto& poses = traj.poses();
-  const double t_first = scan.t_start + static_cast<double>(tmin);
+  const double t_first = t_start + static_cast<double>(tmin);
   const double span = static_cast<double>(tmax) - static_cast<double>(tmin);
   const double step = std::max(kNodeStep, span / double(kMaxNodes - 1));
   const std::size_t n_nodes = std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(span / step)) + 1);
@@ -65,8 +61,7 @@ void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& traj,
     nodes[j] = T_lidar_end_world * traj.T_world_body(t, k) * T_body_lidar;
   }
   const double inv_step = 1.0 / step;
-  for (std::size_t i = 0; i < scan.points.size(); ++i) {
-    const sensors::LidarPoint& p = scan.points[i];
+  for (sensors::LidarPoint& p : points) {
     if (!finite(p)) continue;
     const double s = (static_cast<double>(p.time) - static_cast<double>(tmin)) * inv_step;
     const std::size_t j = std::min(static_cast<std::size_t>(s), n_nodes - 2);
@@ -74,10 +69,26 @@ void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& traj,
     const Eigen::Vector3d x(p.x, p.y, p.z);
     const Eigen::Vector3d y0 = nodes[j] * x;
     const Eigen::Vector3d y = y0 + alpha * (nodes[j + 1] * x - y0);
-    out[i].x = static_cast<float>(y.x());
-    out[i].y = static_cast<float>(y.y());
-    out[i].z = static_cast<float>(y.z());
+    p.x = static_cast<float>(y.x());
+    p.y = static_cast<float>(y.y());
+    p.z = static_cast<float>(y.z());
   }
+}
+
+}  // namespace
+
+void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& traj,
+                 const Eigen::Isometry3d& T_body_lidar, std::vector<sensors::LidarPoint>& out) {
+  check_extrinsic(T_body_lidar, "deskew_scan: T_body_lidar");
+  if (traj.empty()) throw std::invalid_argument("deskew_scan: the trajectory is empty");
+  out.assign(scan.points.begin(), scan.points.end());
+  deskew_in_place(out, scan.t_start, scan.t_end, traj, T_body_lidar);
+}
+
+void deskew_scan(sensors::LidarScan& scan, const PoseTrajectory& traj, const Eigen::Isometry3d& T_body_lidar) {
+  check_extrinsic(T_body_lidar, "deskew_scan: T_body_lidar");
+  if (traj.empty()) throw std::invalid_argument("deskew_scan: the trajectory is empty");
+  deskew_in_place(scan.points, scan.t_start, scan.t_end, traj, T_body_lidar);
 }
 
 void deskew_scan(const sensors::LidarScan& scan, const PoseAtTime& T_world_body,

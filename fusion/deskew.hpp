@@ -29,6 +29,8 @@ using PoseAtTime = std::function<Eigen::Isometry3d(double t)>;
 // linear in between (error below 1e-7 m at 100 m and 1 rad/s), no allocation per point.
 void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& trajectory,
                  const Eigen::Isometry3d& T_body_lidar, std::vector<sensors::LidarPoint>& out);
+// The same in place (the front end's path: no second copy of the scan per frame).
+void deskew_scan(sensors::LidarScan& scan, const PoseTrajectory& trajectory, const Eigen::Isometry3d& T_body_lidar);
 void deskew_scan(const sensors::LidarScan& scan, const PoseAtTime& T_world_body,
                  const Eigen::Isometry3d& T_body_lidar, std::vector<sensors::LidarPoint>& out);
 

@@ -274,6 +274,19 @@ void keep_static_points(std::span<const sensors::LidarPoint> points,
   }
 }
 
+void keep_static_points(std::vector<sensors::LidarPoint>& points, const DynamicRemovalResult& result) {
+  if (result.removed.size() != points.size()) {
+    throw std::invalid_argument("keep_static_points: the removal mask has " +
+                                std::to_string(result.removed.size()) + " entries for " +
+                                std::to_string(points.size()) + " points");
+  }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!result.removed[i]) points[kept++] = points[i];
+  }
+  points.resize(kept);
+}
+
 void preprocess_lidar(const sensors::LidarScan& scan, const PoseTrajectory& trajectory,
                       const sensors::RadarScan* radar, const RadarFrame* radar_frame,
                       const Eigen::Isometry3d& T_body_lidar, const Eigen::Isometry3d& T_body_radar,

@@ -58,6 +58,8 @@ DynamicRemovalResult remove_dynamic_points(std::span<const sensors::LidarPoint> 
 // The points not removed, in their order.
 void keep_static_points(std::span<const sensors::LidarPoint> points,
                         const DynamicRemovalResult& result, std::vector<sensors::LidarPoint>& out);
+// The same in place: `points` keeps the points not removed, in their order.
+void keep_static_points(std::vector<sensors::LidarPoint>& points, const DynamicRemovalResult& result);
 
 void validate(const DynamicRemovalConfig& config);
 

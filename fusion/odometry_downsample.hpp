@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "fusion/voxel_map_hash.hpp"
+#include "sensors/measurements.hpp"
 
 namespace afrlio::fusion {
 
@@ -20,6 +21,8 @@ class NearestToCentroidDownsampler {
   explicit NearestToCentroidDownsampler(double leaf_size);
   // Non-finite points are dropped; `out` is overwritten, in order of the voxels' first point.
   void apply(std::span<const Eigen::Vector3d> in, std::vector<Eigen::Vector3d>& out);
+  // The same from a scan's points (their x, y, z): no copy of the scan into vectors first.
+  void apply(std::span<const sensors::LidarPoint> in, std::vector<Eigen::Vector3d>& out);
   // How many points of the last apply() fell in the leaf that holds p (0 if none); the leaf of
   // output point `hint` (p's own, for an output point) is tried before the hash table.
   std::size_t count_at(const Eigen::Vector3d& p, std::size_t hint = kNoHint) const;
@@ -33,6 +36,9 @@ class NearestToCentroidDownsampler {
     double best_d2 = 0.0;
     std::uint64_t key = 0;
   };
+  template <class Point>
+  void apply_points(std::span<const Point> in, std::vector<Eigen::Vector3d>& out);
+
   double inv_leaf_;
   FlatHashMap<std::uint32_t> index_;
   std::vector<Voxel> voxels_;

@@ -127,10 +127,11 @@ struct Odometry::Impl {
   double scene_degenerate_t = -1e300;
 
   // Buffers reused from frame to frame.
-  sensors::LidarScan gated;          // finite, in-range points with their input index
+  // The scan's finite, in-range points (their input index beside them), then in place the same
+  // deskewed, then only the static ones.
+  sensors::LidarScan gated;
   std::vector<int> gated_index;
-  std::vector<sensors::LidarPoint> deskewed, kept;
-  std::vector<Eigen::Vector3d> xyz, scan_ds, world_points;
+  std::vector<Eigen::Vector3d> scan_ds, world_points;
   LidarFeatures features;  // of the latest scan (only its ratio is used)
   FeatureScratch feature_scratch;
   std::vector<double> degeneracy_returns;  // raw returns per scan_ds point (the degeneracy weights)

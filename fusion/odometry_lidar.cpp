@@ -82,21 +82,18 @@ void Odometry::Impl::remove_dynamic(const PoseTrajectory* trajectory, double t_e
   const DynamicRadar& dr = dynamic_radar;
   const bool usable = uses_radar() && trajectory != nullptr && !radar_tracker.tracks().empty() &&
                       t_end - dr.t <= config.lidar_input.max_radar_age && dr.t <= t_end + 0.05;
-  if (!usable) {
-    kept.swap(deskewed);
-    return;
-  }
+  if (!usable) return;
   // The radar tracks at the scan end, each met at a point's own time (fusion/radar_tracks.hpp).
   std::vector<DynamicRadarPoint> aligned;
   std::vector<ClusterMotion> motion;
   radar_tracker.objects_at(t_end, trajectory->T_world_body(t_end) * extrinsics.T_body_lidar, aligned, motion);
-  const DynamicRemovalResult result = remove_dynamic_points(deskewed, aligned, motion, gated.t_end - gated.t_start,
+  const DynamicRemovalResult result = remove_dynamic_points(gated.points, aligned, motion, gated.t_end - gated.t_start,
                                                             extrinsics.T_body_lidar, config.dynamic_removal);
   for (std::size_t j = 0; j < result.removed.size() && j < gated_index.size(); ++j) {
     if (result.removed[j] != 0) report.removed[static_cast<std::size_t>(gated_index[j])] = 1;
   }
   report.points_removed = result.n_removed;
-  keep_static_points(deskewed, result, kept);
+  keep_static_points(gated.points, result);
 }
 
 void Odometry::Impl::insert_lidar(const NavState& x) {
@@ -124,23 +121,20 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
   if (dynamic_radar.valid) t_from = std::min(t_from, std::max(dynamic_radar.t, gated.t_end - 1.0));
   PoseTrajectory trajectory;
   const bool have_trajectory = n_gated > 0 && config.lidar_input.deskew && history.trajectory(t_from, gated.t_end, 0.2, trajectory);
-  if (have_trajectory) {
-    deskew_scan(gated, trajectory, extrinsics.T_body_lidar, deskewed);
-  } else {
-    deskewed.assign(gated.points.begin(), gated.points.end());
-  }
+  // The scan is worked on in place from here (deskewed, then the static points kept): one copy
+  // of it per frame, not four.
+  if (have_trajectory) deskew_scan(gated, trajectory, extrinsics.T_body_lidar);
 
   remove_dynamic(have_trajectory ? &trajectory : nullptr, gated.t_end, report);
+  const std::span<const sensors::LidarPoint> kept = gated.points;
 
   extract_features(kept, config.features, features, feature_scratch);
   report.feature_ratio = features.feature_ratio();
 
-  xyz.resize(kept.size());
-  for (std::size_t i = 0; i < kept.size(); ++i) xyz[i] = Eigen::Vector3d(kept[i].x, kept[i].y, kept[i].z);
   if (config.lidar_input.keep_measured_points) {
-    point_downsampler.apply(xyz, scan_ds);
+    point_downsampler.apply(kept, scan_ds);
   } else {
-    downsampler.apply(xyz, scan_ds);
+    downsampler.apply(kept, scan_ds);
   }
   report.points_used = scan_ds.size();
 

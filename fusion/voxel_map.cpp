@@ -12,6 +12,10 @@ namespace {
 
 int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
+// A point's position in double (a float's conversion is exact).
+const Eigen::Vector3d& position(const Eigen::Vector3d& p) { return p; }
+Eigen::Vector3d position(const sensors::LidarPoint& p) { return Eigen::Vector3d(p.x, p.y, p.z); }
+
 // The cells a kNN search visits first, per side of its cell's centre the query is on (bit i of
 // the index: +1 along axis i, else -1): the 2x2x2 block of the query's cell and its neighbours
 // on that side (block), then the other 19 cells of ring 1 in (dx, dy, dz) lexicographic order.
@@ -347,11 +351,13 @@ VoxelDownsampler::VoxelDownsampler(double leaf_size) {
   inv_leaf_ = 1.0 / leaf_size;
 }
 
-void VoxelDownsampler::apply(std::span<const Eigen::Vector3d> in, std::vector<Eigen::Vector3d>& out) {
+template <class Point>
+void VoxelDownsampler::apply_points(std::span<const Point> in, std::vector<Eigen::Vector3d>& out) {
   index_.clear();
   sums_.clear();
   keys_.clear();
-  for (const Eigen::Vector3d& p : in) {
+  for (const Point& point : in) {
+    const Eigen::Vector3d p = position(point);
     const auto leaf = VoxelKey::coords(p, inv_leaf_);
     if (!leaf) continue;
     const std::uint64_t key = VoxelKey::pack(*leaf);
@@ -364,6 +370,14 @@ void VoxelDownsampler::apply(std::span<const Eigen::Vector3d> in, std::vector<Ei
   }
   out.resize(sums_.size());
   for (std::size_t i = 0; i < sums_.size(); ++i) out[i] = sums_[i].head<3>() / sums_[i].w();
+}
+
+void VoxelDownsampler::apply(std::span<const Eigen::Vector3d> in, std::vector<Eigen::Vector3d>& out) {
+  apply_points(in, out);
+}
+
+void VoxelDownsampler::apply(std::span<const sensors::LidarPoint> in, std::vector<Eigen::Vector3d>& out) {
+  apply_points(in, out);
 }
 
 std::size_t VoxelDownsampler::count_at(const Eigen::Vector3d& p, std::size_t hint) const {

@@ -14,6 +14,7 @@
 
 #include "fusion/ieskf_config.hpp"
 #include "fusion/voxel_map_hash.hpp"
+#include "sensors/measurements.hpp"
 
 namespace afrlio::fusion {
 
@@ -107,6 +108,8 @@ class VoxelDownsampler {
   explicit VoxelDownsampler(double leaf_size);
   // Non-finite points are dropped. `out` is overwritten.
   void apply(std::span<const Eigen::Vector3d> in, std::vector<Eigen::Vector3d>& out);
+  // The same from a scan's points (their x, y, z): no copy of the scan into vectors first.
+  void apply(std::span<const sensors::LidarPoint> in, std::vector<Eigen::Vector3d>& out);
   // How many points of the last apply() fell in the leaf that holds p (0 if none): the raw
   // returns of an output point's voxel, without a second pass over the input. The leaf of
   // output point `hint` (p's own, for an output point) is tried before the hash table.
@@ -114,6 +117,9 @@ class VoxelDownsampler {
   static constexpr std::size_t kNoHint = ~std::size_t{0};
 
  private:
+  template <class Point>
+  void apply_points(std::span<const Point> in, std::vector<Eigen::Vector3d>& out);
+
   double inv_leaf_;
   FlatHashMap<std::uint32_t> index_;
   std::vector<Eigen::Vector4d> sums_;  // xyz sum, count

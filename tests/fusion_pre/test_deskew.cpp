@@ -2,7 +2,9 @@
 // cast from the pose at every firing must deskew to the scene as seen from the scan-end pose.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "fusion/deskew.hpp"
 #include "motions.hpp"
@@ -100,6 +102,33 @@ TEST(Deskew, ImuTrajectoryMatchesExactPoses) {
     EXPECT_LT(diff, 8e-6);  // interpolated between exact maps 50 us apart: about a float step at 40 m
     EXPECT_LT(err, general ? 2e-3 : 2e-4);
   }
+}
+
+// The front end deskews its scan buffer in place: the same points to the bit as into a copy.
+TEST(Deskew, InPlaceEqualsTheCopy) {
+  const Motion m = test::wobble();
+  const Case c = make_scan(m, 1.0);
+  const auto imu = test::imu_samples(m, 0.9, 1.15, 200.0);
+  const PoseTrajectory traj = PoseTrajectory::from_imu(test::state_at(m, 1.0), imu, c.scan.t_end);
+  std::vector<sensors::LidarPoint> copy;
+  deskew_scan(c.scan, traj, lidar_mount(), copy);
+  sensors::LidarScan in_place = c.scan;
+  in_place.points[5].x = std::numeric_limits<float>::quiet_NaN();  // passes through either way
+  copy[5].x = in_place.points[5].x;
+  deskew_scan(in_place, traj, lidar_mount());
+  ASSERT_EQ(in_place.points.size(), copy.size());
+  EXPECT_GT(max_difference(in_place.points, c.scan.points), 0.01);  // it did move them
+  for (std::size_t i = 0; i < copy.size(); ++i) {
+    if (i == 5) {
+      EXPECT_TRUE(std::isnan(in_place.points[i].x));
+      continue;
+    }
+    ASSERT_EQ(in_place.points[i].x, copy[i].x) << i;
+    ASSERT_EQ(in_place.points[i].y, copy[i].y) << i;
+    ASSERT_EQ(in_place.points[i].z, copy[i].z) << i;
+    ASSERT_EQ(in_place.points[i].time, copy[i].time) << i;
+  }
+  EXPECT_THROW(deskew_scan(in_place, PoseTrajectory{}, lidar_mount()), std::invalid_argument);
 }
 
 // A sweep longer than the interpolation's 65536 nodes at 50 us (3.3 s) spaces them wider; the

@@ -252,6 +252,14 @@ TEST(DynamicRemoval, NothingToRemove) {
   keep_static_points(pts, r2, kept);
   EXPECT_EQ(kept.size(), 97u);
   EXPECT_THROW(keep_static_points(std::span(pts).first(10), r2, kept), std::invalid_argument);
+  // In place: the same points in the same order.
+  std::vector<sensors::LidarPoint> in_place = pts;
+  keep_static_points(in_place, r2);
+  ASSERT_EQ(in_place.size(), kept.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) EXPECT_EQ(in_place[i].x, kept[i].x);
+  EXPECT_EQ(in_place[49].x, 52.0f);
+  in_place.pop_back();
+  EXPECT_THROW(keep_static_points(in_place, r2), std::invalid_argument);
   cfg.epsilon = -1.0;
   EXPECT_THROW(remove_dynamic_points(pts, radar, Eigen::Isometry3d::Identity(), cfg), std::invalid_argument);
 }

@@ -1,11 +1,14 @@
 // The front end's per-frame shortcuts give what the long way gives: the downsamplers' voxel
-// counts (the degeneracy weights) against counting the raw points, the feature extraction into
+// counts (the degeneracy weights) against counting the raw points, their LiDAR-point input
+// against vectors, the feature extraction into
 // reused buffers against a fresh one, kNN in 2 m cells (the scan map) against 1 m cells, and the
 // shared PCA plane against both models' fits.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
+#include <span>
 #include <tuple>
 
 #include <gtest/gtest.h>
@@ -67,6 +70,38 @@ TEST(FrontEndBuffers, DownsamplerCountsAreTheRawReturnsOfEachVoxel) {
   EXPECT_EQ(centroids.count_at(a[0], 1), expected_count(truth, a[0], leaf));
   EXPECT_EQ(centroids.count_at(Eigen::Vector3d(100.0, 0.0, 0.0), 0), 0u);
   EXPECT_EQ(measured.count_at(Eigen::Vector3d(100.0, 0.0, 0.0)), 0u);
+}
+
+// The front end downsamples its scan straight from the LiDAR points: the same voxels, centroids,
+// chosen points and counts, to the bit, as from the points copied into vectors first (a NaN
+// point dropped either way).
+TEST(FrontEndBuffers, DownsamplersTakeScanPointsAsTheyTakeVectors) {
+  sensors::Rng rng(5);
+  const std::vector<Eigen::Vector3d> raw = cloud(rng, 5000, 6.0);
+  std::vector<sensors::LidarPoint> scan(raw.size());
+  std::vector<Eigen::Vector3d> xyz(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    scan[i].x = static_cast<float>(raw[i].x());
+    scan[i].y = static_cast<float>(raw[i].y());
+    scan[i].z = static_cast<float>(raw[i].z());
+    scan[i].ring = static_cast<std::uint16_t>(i % 16);
+    if (i == 17) scan[i].y = std::numeric_limits<float>::quiet_NaN();
+    xyz[i] = Eigen::Vector3d(scan[i].x, scan[i].y, scan[i].z);
+  }
+  VoxelDownsampler c1(0.5), c2(0.5);
+  NearestToCentroidDownsampler m1(0.5), m2(0.5);
+  std::vector<Eigen::Vector3d> a1, a2, b1, b2;
+  c1.apply(xyz, a1);
+  c2.apply(std::span<const sensors::LidarPoint>(scan), a2);
+  m1.apply(xyz, b1);
+  m2.apply(std::span<const sensors::LidarPoint>(scan), b2);
+  ASSERT_GT(a1.size(), 100u);
+  ASSERT_EQ(a1, a2);
+  ASSERT_EQ(b1, b2);
+  for (std::size_t i = 0; i < a1.size(); ++i) {
+    ASSERT_EQ(c1.count_at(a1[i], i), c2.count_at(a2[i], i));
+    ASSERT_EQ(m1.count_at(b1[i], i), m2.count_at(b2[i], i));
+  }
 }
 
 TEST(FrontEndBuffers, KnnInTwoMetreCellsFindsTheSameNeighbours) {
