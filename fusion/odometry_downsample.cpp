@@ -6,13 +6,6 @@
 #include <string>
 
 namespace afrlio::fusion {
-namespace {
-
-// A point's position in double (a float's conversion is exact).
-const Eigen::Vector3d& position(const Eigen::Vector3d& p) { return p; }
-Eigen::Vector3d position(const sensors::LidarPoint& p) { return Eigen::Vector3d(p.x, p.y, p.z); }
-
-}  // namespace
 
 NearestToCentroidDownsampler::NearestToCentroidDownsampler(double leaf_size) {
   if (!(leaf_size > 0.0) || !std::isfinite(leaf_size)) {
@@ -28,7 +21,7 @@ void NearestToCentroidDownsampler::apply_points(std::span<const Point> in, std::
   voxels_.clear();
   slot_of_point_.assign(in.size(), std::numeric_limits<std::uint32_t>::max());
   for (std::size_t i = 0; i < in.size(); ++i) {
-    const auto c = VoxelKey::coords(position(in[i]), inv_leaf_);
+    const auto c = VoxelKey::coords(point_position(in[i]), inv_leaf_);
     if (!c) continue;
     const std::uint64_t key = VoxelKey::pack(*c);
     const auto [slot, inserted] = index_.insert(key, static_cast<std::uint32_t>(voxels_.size()));
@@ -37,7 +30,7 @@ void NearestToCentroidDownsampler::apply_points(std::span<const Point> in, std::
       voxels_.back().key = key;
     }
     Voxel& v = voxels_[*slot];
-    v.sum += position(in[i]);
+    v.sum += point_position(in[i]);
     ++v.count;
     slot_of_point_[i] = *slot;
   }
@@ -45,7 +38,7 @@ void NearestToCentroidDownsampler::apply_points(std::span<const Point> in, std::
     const std::uint32_t s = slot_of_point_[i];
     if (s == std::numeric_limits<std::uint32_t>::max()) continue;
     Voxel& v = voxels_[s];
-    const double d2 = (position(in[i]) - v.sum / v.count).squaredNorm();
+    const double d2 = (point_position(in[i]) - v.sum / v.count).squaredNorm();
     if (v.best < 0 || d2 < v.best_d2) {
       v.best = static_cast<int>(i);
       v.best_d2 = d2;
@@ -53,7 +46,7 @@ void NearestToCentroidDownsampler::apply_points(std::span<const Point> in, std::
   }
   out.clear();
   out.reserve(voxels_.size());
-  for (const Voxel& v : voxels_) out.push_back(position(in[static_cast<std::size_t>(v.best)]));
+  for (const Voxel& v : voxels_) out.push_back(point_position(in[static_cast<std::size_t>(v.best)]));
 }
 
 void NearestToCentroidDownsampler::apply(std::span<const Eigen::Vector3d> in, std::vector<Eigen::Vector3d>& out) {

@@ -12,10 +12,6 @@ namespace {
 
 int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-// A point's position in double (a float's conversion is exact).
-const Eigen::Vector3d& position(const Eigen::Vector3d& p) { return p; }
-Eigen::Vector3d position(const sensors::LidarPoint& p) { return Eigen::Vector3d(p.x, p.y, p.z); }
-
 // The cells a kNN search visits first, per side of its cell's centre the query is on (bit i of
 // the index: +1 along axis i, else -1): the 2x2x2 block of the query's cell and its neighbours
 // on that side (block), then the other 19 cells of ring 1 in (dx, dy, dz) lexicographic order.
@@ -357,7 +353,7 @@ void VoxelDownsampler::apply_points(std::span<const Point> in, std::vector<Eigen
   sums_.clear();
   keys_.clear();
   for (const Point& point : in) {
-    const Eigen::Vector3d p = position(point);
+    const Eigen::Vector3d p = point_position(point);
     const auto leaf = VoxelKey::coords(p, inv_leaf_);
     if (!leaf) continue;
     const std::uint64_t key = VoxelKey::pack(*leaf);

@@ -1,6 +1,6 @@
 #pragma once
 // Voxel keys and a small open-addressing hash map (linear probing, backward-shift deletion) used
-// by the voxel map and the scan downsampler. A std::unordered_map lookup costs several times more
+// by the voxel map and the scan downsamplers. A std::unordered_map lookup costs several times more
 // and the map does tens of thousands of lookups per scan.
 #include <cmath>
 #include <cstdint>
@@ -9,6 +9,8 @@
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "sensors/measurements.hpp"
 
 namespace afrlio::fusion {
 
@@ -36,6 +38,10 @@ struct VoxelKey {
     return part(c.x()) | (part(c.y()) << 21) | (part(c.z()) << 42);
   }
 };
+
+// The position of a point the downsamplers take, in double (a float's conversion is exact).
+inline const Eigen::Vector3d& point_position(const Eigen::Vector3d& p) { return p; }
+inline Eigen::Vector3d point_position(const sensors::LidarPoint& p) { return Eigen::Vector3d(p.x, p.y, p.z); }
 
 template <class Value>
 class FlatHashMap {
