@@ -62,21 +62,28 @@ void PrecipitationFilter::build_image(std::span<const sensors::LidarPoint> point
   }
   for (int k = 0; k < kMaxRings; ++k) ring_begin_[k + 1] += ring_begin_[k];
   order_.resize(ring_begin_[kMaxRings]);
-  // Stable scatter by ring (ring_begin_[k] walks to the end of ring k, then is shifted back).
+  entries_.resize(order_.size());
+  // Stable scatter by ring, the entries written with it (ring_begin_[k] walks to the end of ring
+  // k, then is shifted back).
+  auto place = [&](std::size_t e, std::uint32_t i) {
+    const sensors::LidarPoint& p = points[i];
+    order_[e] = i;
+    entries_[e] = Entry{p.x, p.y, p.z, p.time};
+    slot_[i] = static_cast<std::uint32_t>(e);
+  };
   for (std::size_t i = 0; i < n; ++i)
-    if (finite_xyz(points[i])) order_[ring_begin_[points[i].ring]++] = static_cast<std::uint32_t>(i);
+    if (finite_xyz(points[i])) place(ring_begin_[points[i].ring]++, static_cast<std::uint32_t>(i));
   for (int k = kMaxRings; k > 0; --k) ring_begin_[k] = ring_begin_[k - 1];
   ring_begin_[0] = 0;
-  entries_.resize(order_.size());
+  // Each ring in time order: the firing order already, usually; otherwise sorted stably and its
+  // entries written again.
   for (int k = 0; k < kMaxRings; ++k) {
-    const auto first = order_.begin() + ring_begin_[k], last = order_.begin() + ring_begin_[k + 1];
-    auto by_time = [&](std::uint32_t a, std::uint32_t b) { return points[a].time < points[b].time; };
-    if (!std::is_sorted(first, last, by_time)) std::stable_sort(first, last, by_time);  // firing order already, usually
-  }
-  for (std::size_t e = 0; e < order_.size(); ++e) {
-    const sensors::LidarPoint& p = points[order_[e]];
-    entries_[e] = Entry{p.x, p.y, p.z, p.time};
-    slot_[order_[e]] = static_cast<std::uint32_t>(e);
+    const std::size_t begin = ring_begin_[k], end = ring_begin_[k + 1];
+    const auto by_entry_time = [](const Entry& a, const Entry& b) { return a.time < b.time; };
+    if (std::is_sorted(entries_.begin() + begin, entries_.begin() + end, by_entry_time)) continue;
+    const auto by_time = [&](std::uint32_t a, std::uint32_t b) { return points[a].time < points[b].time; };
+    std::stable_sort(order_.begin() + begin, order_.begin() + end, by_time);
+    for (std::size_t e = begin; e < end; ++e) place(e, order_[e]);
   }
 }
 

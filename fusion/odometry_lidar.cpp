@@ -52,11 +52,12 @@ std::size_t Odometry::Impl::gate_lidar_points(const sensors::LidarScan& scan, Li
   const double span = scan.t_end - t_start;
   gated.t_start = t_start;
   gated.t_end = scan.t_end;
-  gated.points.clear();
-  gated_index.clear();
+  // Sized for every point, written by position, trimmed after (no growth test per point).
+  gated.points.resize(scan.points.size());
+  gated_index.resize(scan.points.size());
   const double min2 = in.min_range * in.min_range, max2 = in.max_range * in.max_range;
   const double near2 = config.degradation.near_range * config.degradation.near_range;
-  std::size_t dropped = 0, near = 0;
+  std::size_t dropped = 0, near = 0, n = 0;
   for (std::size_t i = 0; i < scan.points.size(); ++i) {
     const sensors::LidarPoint& p = scan.points[i];
     if (!finite_point(p)) {
@@ -69,10 +70,13 @@ std::size_t Odometry::Impl::gate_lidar_points(const sensors::LidarScan& scan, Li
       ++dropped;
       continue;
     }
-    gated.points.push_back(p);
-    gated_index.push_back(static_cast<int>(i));
+    gated.points[n] = p;
+    gated_index[n] = static_cast<int>(i);
+    ++n;
     near += r2 < near2 ? 1 : 0;
   }
+  gated.points.resize(n);
+  gated_index.resize(n);
   report.points_dropped = dropped;
   report.near_ratio = gated.points.empty() ? 0.0 : double(near) / double(gated.points.size());
   return gated.points.size();
