@@ -10,12 +10,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "tests/eval/temp_dir.hpp"
 #include "tests/shell_command.hpp"
+#include "tests/temp_dir.hpp"
 
 namespace {
 
-using afrlio::tests::TempDir;
+using afrlio::test_support::TempDir;
 
 struct CliRun {
   int exit_code = -1;

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <limits>
 
-#include "tests/eval/temp_dir.hpp"
+#include "tests/temp_dir.hpp"
 #include "tools/io/metrics_json.hpp"
 
 namespace afrlio::tools {
@@ -39,7 +39,7 @@ TEST(MetricsJson, NonFiniteAsNullAtAnyDepth) {
 }
 
 TEST(MetricsJson, WritesFullPrecisionAtomically) {
-  afrlio::tests::TempDir dir;
+  afrlio::test_support::TempDir dir;
   const auto file = dir.path() / "metrics.json";
   const double third = 1.0 / 3.0;
   const double tiny = 4.9406564584124654e-324;
@@ -64,7 +64,7 @@ TEST(MetricsJson, TextEndsWithNewline) {
 }
 
 TEST(MetricsJson, MissingFolderThrowsNamingTheFile) {
-  afrlio::tests::TempDir dir;
+  afrlio::test_support::TempDir dir;
   const auto file = dir.path() / "no" / "metrics.json";
   try {
     write_metrics_json(file, {{"a", 1}});

@@ -6,7 +6,7 @@
 #include <random>
 #include <sstream>
 
-#include "tests/eval/temp_dir.hpp"
+#include "tests/temp_dir.hpp"
 #include "tools/io/tum.hpp"
 
 namespace afrlio::tools {
@@ -100,7 +100,7 @@ TEST(TumRead, RejectsFilesWithoutPoses) {
 }
 
 TEST(TumRead, MissingFileNamesTheFile) {
-  afrlio::tests::TempDir dir;
+  afrlio::test_support::TempDir dir;
   const auto missing = dir.path() / "nope.tum";
   try {
     read_tum(missing);
@@ -130,7 +130,7 @@ TEST(TumWrite, RoundTripsEveryBit) {
     p.q_world_body = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
     in.push_back(p);
   }
-  afrlio::tests::TempDir dir;
+  afrlio::test_support::TempDir dir;
   const auto file = dir.path() / "out.tum";
   write_tum(file, in);
   const Trajectory out = read_tum(file);
@@ -157,7 +157,7 @@ TEST(TumWrite, RejectsNonFiniteValues) {
 }
 
 TEST(TumWrite, UnwritableFolderThrows) {
-  afrlio::tests::TempDir dir;
+  afrlio::test_support::TempDir dir;
   EXPECT_THROW(write_tum(dir.path() / "missing-folder" / "x.tum", Trajectory(1)),
                std::runtime_error);
 }

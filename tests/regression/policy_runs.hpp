@@ -14,8 +14,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "tests/run_tools/temp_dir.hpp"
 #include "tests/shell_command.hpp"
+#include "tests/temp_dir.hpp"
 
 namespace afrlio::tools {
 
@@ -56,7 +56,7 @@ template <class Config>
 class PolicyRunsSuite : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new TempDir(Config::folder());
+    dir_ = new test_support::TempDir(Config::folder());
     results_ = run_policies(Config::scenario(), Config::runs(), dir_->path());
   }
   static void TearDownTestSuite() {
@@ -72,7 +72,7 @@ class PolicyRunsSuite : public ::testing::Test {
       EXPECT_FALSE(results_.metrics[r.name()]["failed"].template get<bool>()) << r.name();
     }
   }
-  static inline TempDir* dir_ = nullptr;
+  static inline test_support::TempDir* dir_ = nullptr;
   static inline PolicyResults results_;
 };
 

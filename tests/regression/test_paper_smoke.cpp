@@ -10,11 +10,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/run_tools/temp_dir.hpp"
 #include "tests/shell_command.hpp"
+#include "tests/temp_dir.hpp"
 
 namespace afrlio::tools {
 namespace {
+
+using test_support::TempDir;
 
 const std::string kScenario = std::string(AFRLIO_SOURCE_DIR) + "/scenarios/smoke_field.yaml";
 

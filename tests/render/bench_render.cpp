@@ -9,21 +9,21 @@
 namespace {
 
 void BM_RenderRun1000Frames(benchmark::State& state) {
-  afrlio::tests::TempFolder folder("bench");
+  afrlio::tests::TempDir folder("bench");
   afrlio::tests::write_run_folder(folder.path());
   for (auto _ : state) benchmark::DoNotOptimize(afrlio::tools::render_run(folder.path()));
 }
 BENCHMARK(BM_RenderRun1000Frames)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void BM_LoadRun1000Frames(benchmark::State& state) {
-  afrlio::tests::TempFolder folder("bench-load");
+  afrlio::tests::TempDir folder("bench-load");
   afrlio::tests::write_run_folder(folder.path());
   for (auto _ : state) benchmark::DoNotOptimize(afrlio::tools::load_run(folder.path()));
 }
 BENCHMARK(BM_LoadRun1000Frames)->Unit(benchmark::kMillisecond);
 
 void BM_TrajectoryOnly(benchmark::State& state) {
-  afrlio::tests::TempFolder folder("bench-traj");
+  afrlio::tests::TempDir folder("bench-traj");
   afrlio::tests::write_run_folder(folder.path());
   afrlio::tools::RenderOptions o;
   o.draw_scene = o.draw_timeline = false;

@@ -1,11 +1,7 @@
 #include "tests/render/run_folder.hpp"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -35,20 +31,6 @@ trajectory:
   waypoints: [[-80, 0], [120, 0]]
   speed: 2.0
 )";
-
-TempFolder::TempFolder(const std::string& tag) {
-  static std::atomic<int> counter{0};
-  path_ = std::filesystem::temp_directory_path() /
-          ("afrlio-render-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  std::filesystem::remove_all(path_);
-  std::filesystem::create_directories(path_);
-}
-
-TempFolder::~TempFolder() {
-  if (std::getenv("AFRLIO_KEEP_TEST_OUTPUT") != nullptr) return;  // to look at the images
-  std::error_code ignored;
-  std::filesystem::remove_all(path_, ignored);
-}
 
 void write_text(const std::filesystem::path& file, const std::string& text) {
   std::ofstream(file, std::ios::binary) << text;

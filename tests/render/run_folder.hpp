@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/temp_dir.hpp"
 #include "tools/io/tum.hpp"
 #include "tools/render/run_data.hpp"
 
@@ -35,18 +36,8 @@ struct SyntheticTruth {
   Eigen::Vector3d radar_cluster{0, 0, 0};      // where a cluster of radar points is
 };
 
-// A fresh folder, removed at destruction unless AFRLIO_KEEP_TEST_OUTPUT is set.
-class TempFolder {
- public:
-  explicit TempFolder(const std::string& tag);
-  ~TempFolder();
-  TempFolder(const TempFolder&) = delete;
-  TempFolder& operator=(const TempFolder&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+// The render tests' folders (tests/temp_dir.hpp).
+using test_support::TempDir;
 
 // The scenario copied into every synthetic folder: ground 400 x 120 m, boxes, a pole, a tunnel,
 // smoke and an actor.

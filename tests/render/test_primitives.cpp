@@ -100,7 +100,7 @@ TEST(Canvas, TextIsRasterisedFromTheFont) {
 TEST(Png, RoundTripsEveryPixel) {
   tools::Image img(37, 21);
   for (std::size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = static_cast<std::uint8_t>((i * 7919) % 251);
-  TempFolder folder("png");
+  TempDir folder("png");
   tools::write_png(folder.path() / "a.png", img);
   const tools::Image back = tools::read_png(folder.path() / "a.png");
   EXPECT_EQ(back.width, 37);
@@ -129,7 +129,7 @@ TEST(BoxPlot, StatisticsMatchNumpy) {
 }
 
 TEST(BoxPlot, DrawsOneBoxPerGroupDeterministically) {
-  TempFolder folder("box");
+  TempDir folder("box");
   const tools::BoxGroups groups{{"afrlio", {0.40, 0.42, 0.45, 0.39, 0.41}},
                                 {"lio", {1.2, 1.9, 2.4, 1.5, std::numeric_limits<double>::infinity()}},
                                 {"rio", {}}};
@@ -155,7 +155,7 @@ TEST(BoxPlot, DrawsOneBoxPerGroupDeterministically) {
 TEST(BoxPlot, ApeBoxesSpanTheQuartilesOnTheAxis) {
   // The public entry point of compare / montecarlo: each box's outline (the group's colour) has
   // its horizontal edges on the rows of the first and third quartiles of the value axis.
-  TempFolder folder("ape");
+  TempDir folder("ape");
   const std::vector<std::pair<std::string, std::vector<double>>> groups{
       {"afrlio", {0.40, 0.42, 0.45, 0.39, 0.41, 0.60}},
       {"lio", {1.2, 1.9, 2.4, 1.5, 3.1, std::numeric_limits<double>::quiet_NaN()}}};

@@ -27,7 +27,7 @@ Result run_afrlio(const std::string& args, const std::filesystem::path& dir) {
 }
 
 TEST(RenderCli, DrawsTheThreeImages) {
-  TempFolder folder("cli");
+  TempDir folder("cli");
   const auto run = folder.path() / "run";
   std::filesystem::create_directories(run);
   SyntheticRun cfg;
@@ -40,7 +40,7 @@ TEST(RenderCli, DrawsTheThreeImages) {
 }
 
 TEST(RenderCli, BadInputExitsTwoNamingTheFile) {
-  TempFolder folder("cli-bad");
+  TempDir folder("cli-bad");
   Result r = run_afrlio("render " + (folder.path() / "absent").string(), folder.path());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("absent"), std::string::npos) << r.err;

@@ -28,7 +28,7 @@ std::string error_of(F&& f) {
 }
 
 TEST(RenderInputs, ReadsTheSyntheticFolder) {
-  TempFolder folder("inputs");
+  TempDir folder("inputs");
   const SyntheticTruth truth = write_run_folder(folder.path());
   const tools::RunData run = tools::load_run(folder.path());
   EXPECT_EQ(run.scenario.name, "synthetic_render");
@@ -60,7 +60,7 @@ TEST(RenderInputs, ColumnsAreFoundByNameInAnyOrder) {
 }
 
 TEST(RenderInputs, EveryDefectNamesItsFile) {
-  TempFolder folder("defects");
+  TempDir folder("defects");
   write_run_folder(folder.path());
   const auto& dir = folder.path();
   EXPECT_NE(error_of([&] { tools::load_run(dir / "nope"); }).find("does not exist"), std::string::npos);
@@ -102,7 +102,7 @@ TEST(RenderInputs, EveryDefectNamesItsFile) {
 }
 
 TEST(RenderInputs, SceneLabelsMustBeKnown) {
-  TempFolder folder("labels");
+  TempDir folder("labels");
   tools::PcdTable pcd;
   pcd.fields = {{"x", tools::PcdType::kF32}, {"y", tools::PcdType::kF32},
                 {"z", tools::PcdType::kF32}, {"label", tools::PcdType::kU8}};
@@ -117,7 +117,7 @@ TEST(RenderInputs, SceneLabelsMustBeKnown) {
 }
 
 TEST(RenderInputs, OptionalFilesMayBeAbsent) {
-  TempFolder folder("optional");
+  TempDir folder("optional");
   write_run_folder(folder.path());
   for (const char* f : {"gps.csv", "odometry.tum", "scene_points.pcd"}) std::filesystem::remove(folder.path() / f);
   const auto written = tools::render_run(folder.path());
@@ -126,7 +126,7 @@ TEST(RenderInputs, OptionalFilesMayBeAbsent) {
 }
 
 TEST(RenderInputs, GpsPolicyIsReadFromEitherKey) {
-  TempFolder folder("policy");
+  TempDir folder("policy");
   write_text(folder.path() / "m.json", "{\"gps\": {\"policy\": \"threshold\", \"fixes\": 3}}");
   EXPECT_EQ(tools::read_run_summary(folder.path() / "m.json").gps_policy, "threshold");
   write_text(folder.path() / "m.json", "{\"gps_policy\": \"constant\", \"gps\": {\"fixes\": 3}}");
@@ -139,7 +139,7 @@ TEST(RenderInputs, GpsPolicyIsReadFromEitherKey) {
 }
 
 TEST(RenderInputs, AMissingFontIsAClearError) {
-  TempFolder folder("font");
+  TempDir folder("font");
   write_run_folder(folder.path());
   const char* previous = std::getenv("AFRLIO_FONT");
   const std::string saved = previous ? previous : "";

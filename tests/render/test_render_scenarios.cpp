@@ -15,7 +15,7 @@ namespace {
 class EveryScenario : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryScenario, Renders) {
-  TempFolder folder("scenario-" + GetParam());
+  TempDir folder("scenario-" + GetParam());
   const auto truth = write_run_folder_for_scenario(
       folder.path(), std::filesystem::path(AFRLIO_SOURCE_DIR) / "scenarios" / (GetParam() + ".yaml"));
   const auto written = tools::render_run(folder.path());

@@ -66,7 +66,7 @@ Written write_with_run_tools(const std::filesystem::path& dir) {
 }
 
 TEST(RunWriter, WhatAfrlioRunWritesIsReadFrameForFrame) {
-  TempFolder root("writer");
+  TempDir root("writer");
   // `afrlio run`'s default folder name: <scenario>-<method>-<gps>-<seed>.
   const std::filesystem::path dir = root.path() / "synthetic_render-afrlio-adaptive-3";
   const Written w = write_with_run_tools(dir);
@@ -124,7 +124,7 @@ TEST(RunWriter, WhatAfrlioRunWritesIsReadFrameForFrame) {
 }
 
 TEST(RunWriter, AnOtherFolderNameLeavesThePolicyUnknown) {
-  TempFolder root("writer-name");
+  TempDir root("writer-name");
   const std::filesystem::path dir = root.path() / "my-run";
   write_with_run_tools(dir);
   EXPECT_EQ(tools::load_run(dir).summary.gps_policy, "");

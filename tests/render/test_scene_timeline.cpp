@@ -24,7 +24,7 @@ tools::RenderOptions only_scene() {
 }
 
 TEST(SceneImage, LabelledPointsAppearWhereTheyProject) {
-  TempFolder folder("scene");
+  TempDir folder("scene");
   const SyntheticTruth truth = write_run_folder(folder.path());
   const auto o = only_scene();
   const auto written = tools::render_run(folder.path(), o);
@@ -55,7 +55,7 @@ TEST(SceneImage, LabelledPointsAppearWhereTheyProject) {
 }
 
 TEST(SceneImage, WithoutPointsTheWorldGeometryIsDrawn) {
-  TempFolder folder("scene-world");
+  TempDir folder("scene-world");
   SyntheticRun cfg;
   cfg.scene_points = false;
   write_run_folder(folder.path(), cfg);
@@ -76,7 +76,7 @@ TEST(SceneImage, WithoutPointsTheWorldGeometryIsDrawn) {
 }
 
 TEST(TimelineImage, StripsBandsCurveAndThresholdsLieOnTheirScales) {
-  TempFolder folder("timeline");
+  TempDir folder("timeline");
   const SyntheticTruth truth = write_run_folder(folder.path());
   tools::RenderOptions o;
   o.draw_trajectory = o.draw_scene = false;

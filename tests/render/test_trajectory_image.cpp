@@ -42,7 +42,7 @@ double distance_to(const std::vector<Vector2d>& line, const Vector2d& p) {
 class TrajectoryImage : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    folder_ = new TempFolder("traj");
+    folder_ = new TempDir("traj");
     truth_ = new SyntheticTruth(write_run_folder(folder_->path()));
     tools::RenderOptions only;
     only.draw_scene = only.draw_timeline = false;
@@ -58,13 +58,13 @@ class TrajectoryImage : public ::testing::Test {
     delete truth_;
     delete folder_;
   }
-  static TempFolder* folder_;
+  static TempDir* folder_;
   static SyntheticTruth* truth_;
   static tools::Image* image_;
   static tools::RunData* run_;  // the estimate as drawn (SE(3)-aligned)
   static tools::TrajectoryLayout* layout_;
 };
-TempFolder* TrajectoryImage::folder_ = nullptr;
+TempDir* TrajectoryImage::folder_ = nullptr;
 SyntheticTruth* TrajectoryImage::truth_ = nullptr;
 tools::Image* TrajectoryImage::image_ = nullptr;
 tools::RunData* TrajectoryImage::run_ = nullptr;
@@ -146,7 +146,7 @@ TEST_F(TrajectoryImage, GnssFixesAreDrawnByClassWithRejectedOnesCrossed) {
 }
 
 TEST(TrajectoryImageBounds, NoEstimatePixelBeyondTheGround) {
-  TempFolder folder("bounds");
+  TempDir folder("bounds");
   SyntheticRun cfg;
   cfg.diverge = true;  // the estimate runs off to y = +600 m; the ground ends at y = 60 m
   const SyntheticTruth truth = write_run_folder(folder.path(), cfg);
@@ -193,7 +193,7 @@ int estimate_pixels_at(const tools::Image& img, const tools::MapView& v,
 TEST(TrajectoryImageAlignment, EstimateIsDrawnAlignedAsForTheApe) {
   // The estimate is written in a frame turned by 25 degrees and shifted 30 m: the SE(3)
   // alignment of the APE puts it back on the ground truth, and so does the image.
-  TempFolder folder("align");
+  TempDir folder("align");
   SyntheticRun cfg;
   cfg.est_yaw_deg = 25.0;
   cfg.est_shift = {12.0, -30.0};
@@ -222,7 +222,7 @@ TEST(TrajectoryImageAlignment, EstimateIsDrawnAlignedAsForTheApe) {
 TEST(TrajectoryImageAlignment, WithoutAnAlignmentTheEstimateIsDrawnAsWritten) {
   // All poses on one line: the positions cannot fix a rotation (evo refuses too), so the
   // estimate is drawn as written, 3 m to the left of the ground truth.
-  TempFolder folder("noalign");
+  TempDir folder("noalign");
   SyntheticRun cfg;
   cfg.straight = true;
   cfg.lateral_offset = 3.0;
@@ -242,7 +242,7 @@ TEST(TrajectoryImageAlignment, WithoutAnAlignmentTheEstimateIsDrawnAsWritten) {
 }
 
 TEST(TrajectoryImageDeterminism, SameFolderSameBytes) {
-  TempFolder a("det-a"), b("det-b");
+  TempDir a("det-a"), b("det-b");
   write_run_folder(a.path());
   write_run_folder(b.path());
   tools::render_run(a.path());
@@ -267,7 +267,7 @@ TEST(TrajectoryImageDeterminism, SameFolderSameBytes) {
 
 TEST(TrajectoryImageDeterminism, ConcurrentRendersGiveTheSameBytes) {
   // Runs in parallel threads (montecarlo --jobs) take turns on the offscreen context.
-  TempFolder a("par-a"), b("par-b");
+  TempDir a("par-a"), b("par-b");
   write_run_folder(a.path());
   write_run_folder(b.path());
   std::thread ta([&] { tools::render_run(a.path()); });

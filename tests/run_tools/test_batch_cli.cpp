@@ -5,12 +5,15 @@
 #include <fstream>
 #include <string>
 
-#include "tests/run_tools/temp_dir.hpp"
 #include "tests/shell_command.hpp"
+#include "tests/temp_dir.hpp"
 #include "tools/run/run_folder.hpp"
 
 namespace afrlio::tools {
 namespace {
+
+using test_support::read_file;
+using test_support::TempDir;
 
 const std::string kDemo = std::string(AFRLIO_SOURCE_DIR) + "/scenarios/demo.yaml";
 constexpr const char* kShort = " --duration 3 ";
@@ -19,8 +22,6 @@ struct Result {
   int status = -1;
   std::string out, err;
 };
-
-using test_support::read_file;
 
 Result afrlio(const std::string& args, const TempDir& dir) {
   const auto out = dir.path() / "stdout.txt", err = dir.path() / "stderr.txt";

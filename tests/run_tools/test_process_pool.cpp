@@ -11,11 +11,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "tests/run_tools/temp_dir.hpp"
+#include "tests/temp_dir.hpp"
 #include "tools/run/process_pool.hpp"
 
 namespace afrlio::tools {
 namespace {
+
+using test_support::TempDir;
 
 ProcessJob shell(const std::string& script, const std::filesystem::path& log = {}) {
   return {{"/bin/sh", "-c", script}, log, {}};

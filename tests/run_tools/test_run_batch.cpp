@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "tests/run_tools/fake_run.hpp"
-#include "tests/run_tools/temp_dir.hpp"
+#include "tests/temp_dir.hpp"
 #include "tools/run/batch_setup.hpp"
 #include "tools/run/batch_summary.hpp"
 #include "tools/run/montecarlo.hpp"
@@ -20,6 +20,8 @@
 
 namespace afrlio::tools {
 namespace {
+
+using test_support::TempDir;
 
 const std::filesystem::path kDemo = std::filesystem::path(AFRLIO_SOURCE_DIR) / "scenarios/demo.yaml";
 

@@ -6,14 +6,15 @@
 
 #include <string>
 
-#include "tests/run_tools/temp_dir.hpp"
 #include "tests/shell_command.hpp"
+#include "tests/temp_dir.hpp"
 #include "tools/run/run_folder.hpp"
 
 namespace afrlio::tools {
 namespace {
 
 using test_support::read_file;
+using test_support::TempDir;
 
 int run(const std::string& env, const std::filesystem::path& out) {
   return test_support::shell_status(env + " " + std::string(AFRLIO_BINARY) + " run " + AFRLIO_SOURCE_DIR +
