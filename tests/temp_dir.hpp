@@ -12,6 +12,11 @@
 
 namespace afrlio::test_support {
 
+// Writes `content` to `file`, replacing it.
+inline void write_file(const std::filesystem::path& file, const std::string& content) {
+  std::ofstream(file, std::ios::binary) << content;
+}
+
 class TempDir {
  public:
   // afrlio-<tag>-<pid>-<n>: distinct for every instance, also between ctest's parallel processes.
@@ -35,7 +40,7 @@ class TempDir {
   // Writes `content` to the file `name` in the folder; returns its path.
   std::filesystem::path write(const std::string& name, const std::string& content) const {
     const std::filesystem::path file = path_ / name;
-    std::ofstream(file, std::ios::binary) << content;
+    write_file(file, content);
     return file;
   }
 

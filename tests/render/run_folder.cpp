@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 
 #include "tools/io/pcd.hpp"
@@ -31,10 +30,6 @@ trajectory:
   waypoints: [[-80, 0], [120, 0]]
   speed: 2.0
 )";
-
-void write_text(const std::filesystem::path& file, const std::string& text) {
-  std::ofstream(file, std::ios::binary) << text;
-}
 
 namespace {
 
@@ -105,13 +100,13 @@ SyntheticTruth write_run_folder(const std::filesystem::path& dir, const Syntheti
           << (portal < 6.0 ? 1 : 0) << "\n";
     }
   }
-  write_text(dir / "scenario.yaml", kSyntheticScenario);
+  write_file(dir / "scenario.yaml", kSyntheticScenario);
   tools::write_tum(dir / "groundtruth.tum", truth.groundtruth);
   tools::write_tum(dir / "estimate.tum", truth.estimate);
   tools::write_tum(dir / "odometry.tum", odometry);
-  write_text(dir / "timeline.csv", timeline.str());
-  write_text(dir / "gps.csv", gps.str());
-  write_text(dir / "metrics.json",
+  write_file(dir / "timeline.csv", timeline.str());
+  write_file(dir / "gps.csv", gps.str());
+  write_file(dir / "metrics.json",
              "{\n  \"scenario\": \"synthetic_render\", \"method\": \"afrlio\", \"gps\": \"" +
                  cfg.gps_policy + "\", \"seed\": 3,\n  \"duration_s\": " + num(0.1 * (n - 1)) +
                  ", \"frames\": " + std::to_string(n) +
@@ -183,8 +178,8 @@ SyntheticTruth write_run_folder_for_scenario(const std::filesystem::path& dir,
   }
   tools::write_tum(dir / "groundtruth.tum", truth.groundtruth);
   tools::write_tum(dir / "estimate.tum", truth.estimate);
-  write_text(dir / "timeline.csv", timeline.str());
-  write_text(dir / "metrics.json", "{\"scenario\": \"" + sc.name +
+  write_file(dir / "timeline.csv", timeline.str());
+  write_file(dir / "metrics.json", "{\"scenario\": \"" + sc.name +
                                        "\", \"method\": \"afrlio\", \"gps\": \"off\", \"ape_rmse_m\": null}\n");
   return truth;
 }

@@ -36,8 +36,9 @@ struct SyntheticTruth {
   Eigen::Vector3d radar_cluster{0, 0, 0};      // where a cluster of radar points is
 };
 
-// The render tests' folders (tests/temp_dir.hpp).
+// The render tests' folders and file writer (tests/temp_dir.hpp).
 using test_support::TempDir;
+using test_support::write_file;
 
 // The scenario copied into every synthetic folder: ground 400 x 120 m, boxes, a pole, a tunnel,
 // smoke and an actor.
@@ -49,7 +50,5 @@ SyntheticTruth write_run_folder(const std::filesystem::path& dir, const Syntheti
 // the estimate is 0.3 m to the left, radar mode in the middle fifth; no GNSS, no point cloud.
 SyntheticTruth write_run_folder_for_scenario(const std::filesystem::path& dir,
                                              const std::filesystem::path& scenario);
-
-void write_text(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace afrlio::tests

@@ -107,7 +107,7 @@ TEST(Png, RoundTripsEveryPixel) {
   EXPECT_EQ(back.height, 21);
   EXPECT_EQ(back.rgb, img.rgb);
   EXPECT_EQ(tools::encode_png(img), tools::encode_png(img));
-  write_text(folder.path() / "b.png", "not a png");
+  write_file(folder.path() / "b.png", "not a png");
   EXPECT_THROW(tools::read_png(folder.path() / "b.png"), std::invalid_argument);
 }
 

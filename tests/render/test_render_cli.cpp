@@ -60,7 +60,7 @@ TEST(RenderCli, BadInputExitsTwoNamingTheFile) {
   std::string timeline = test_support::read_file(run / "timeline.csv");
   const std::size_t third_line = timeline.find('\n', timeline.find('\n') + 1) + 1;
   timeline.replace(timeline.find(",lidar,", third_line), 7, ",sonar,");
-  write_text(run / "timeline.csv", timeline);
+  write_file(run / "timeline.csv", timeline);
   r = run_afrlio("render " + run.string(), folder.path());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("timeline.csv:3: column \"mode\" has \"sonar\""), std::string::npos) << r.err;

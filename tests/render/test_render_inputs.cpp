@@ -72,11 +72,11 @@ TEST(RenderInputs, EveryDefectNamesItsFile) {
       std::ifstream in(f, std::ios::binary);
       return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     }();
-    write_text(f, content);
+    write_file(f, content);
     const std::string msg = error_of([&] { tools::render_run(dir); });
     EXPECT_NE(msg.find(file), std::string::npos) << msg;
     EXPECT_NE(msg.find(fragment), std::string::npos) << msg;
-    write_text(f, saved);
+    write_file(f, saved);
   };
   expect_named("timeline.csv", "t,mode,gt_lidar_degraded,position_error,gps_lambda,gps_weight,gps_class\n"
                                "0,lidar,0,0.1,,,none\n0.1,sonar,0,0.1,,,none\n",
@@ -127,11 +127,11 @@ TEST(RenderInputs, OptionalFilesMayBeAbsent) {
 
 TEST(RenderInputs, GpsPolicyIsReadFromEitherKey) {
   TempDir folder("policy");
-  write_text(folder.path() / "m.json", "{\"gps\": {\"policy\": \"threshold\", \"fixes\": 3}}");
+  write_file(folder.path() / "m.json", "{\"gps\": {\"policy\": \"threshold\", \"fixes\": 3}}");
   EXPECT_EQ(tools::read_run_summary(folder.path() / "m.json").gps_policy, "threshold");
-  write_text(folder.path() / "m.json", "{\"gps_policy\": \"constant\", \"gps\": {\"fixes\": 3}}");
+  write_file(folder.path() / "m.json", "{\"gps_policy\": \"constant\", \"gps\": {\"fixes\": 3}}");
   EXPECT_EQ(tools::read_run_summary(folder.path() / "m.json").gps_policy, "constant");
-  write_text(folder.path() / "m.json", "{\"gps\": \"off\"}");
+  write_file(folder.path() / "m.json", "{\"gps\": \"off\"}");
   const tools::RunSummary s = tools::read_run_summary(folder.path() / "m.json");
   EXPECT_EQ(s.gps_policy, "off");
   EXPECT_DOUBLE_EQ(s.t_min, 12.59);  // the paper's thresholds by default

@@ -25,7 +25,7 @@ struct Written {
 Written write_with_run_tools(const std::filesystem::path& dir) {
   Written w;
   tools::begin_run_folder(dir);
-  write_text(dir / "scenario.yaml", kSyntheticScenario);
+  write_file(dir / "scenario.yaml", kSyntheticScenario);
   std::vector<std::pair<double, bool>> degraded_scans;
   for (int k = 0; k < 300; ++k) {
     tools::FrameRecord f;
