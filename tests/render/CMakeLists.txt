@@ -1,7 +1,7 @@
 # Offscreen rendered images (tools/render): pixels checked through the renderer's own transforms,
 # input errors, determinism, the `afrlio render` command, and the render-time benchmark.
 afrlio_add_test(NAME test_render
-  SOURCES test_trajectory_image.cpp test_scene_timeline.cpp test_render_inputs.cpp
+  SOURCES test_trajectory_image.cpp test_map_details.cpp test_scene_timeline.cpp test_render_inputs.cpp
           test_primitives.cpp test_run_writer.cpp run_folder.cpp
   LIBS afrlio_tools
   LABELS unit TIMEOUT 300)

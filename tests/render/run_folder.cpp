@@ -67,7 +67,7 @@ SyntheticTruth write_run_folder(const std::filesystem::path& dir, const Syntheti
     const double yaw = std::atan(amplitude * 2.0 * M_PI / 80.0 * std::cos(2.0 * M_PI * (x + 80.0) / 80.0));
     gt.q_world_body = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
     tools::StampedPose est = gt;
-    est.p_world_body.y() += cfg.lateral_offset;
+    est.p_world_body.y() += cfg.lateral_offset + cfg.error_bump * std::exp(-0.5 * std::pow((k - 0.8 * n) / 10.0, 2));
     if (cfg.diverge && k >= diverge_from) est.p_world_body.y() += 2.0 * (k - diverge_from);
     const Eigen::Vector3d p_est_world = est.p_world_body;  // before the frame change
     const Eigen::AngleAxisd R_est_world(cfg.est_yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ());

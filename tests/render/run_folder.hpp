@@ -22,6 +22,9 @@ struct SyntheticRun {
   int points_per_frame = 40;  // scene_points.pcd size
   std::string gps_policy = "adaptive";
   bool straight = false;      // the ground truth runs along y = 0 (no sine): positions on a line
+  // The estimate pushed +y by up to this much (m) around frame 0.8 n (a bump 10 frames wide):
+  // where its error is largest.
+  double error_bump = 0.0;
   // The estimate written in a frame turned by est_yaw_deg about z and shifted by est_shift (m)
   // from the world's: what the SE(3) alignment of the APE undoes.
   double est_yaw_deg = 0.0;

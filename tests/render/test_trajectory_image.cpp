@@ -3,6 +3,7 @@
 // drawn beyond the world's bounds, and the same folder gives the same bytes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -131,18 +132,30 @@ TEST_F(TrajectoryImage, EstimateColourFollowsTheMode) {
 }
 
 TEST_F(TrajectoryImage, GnssFixesAreDrawnByClassWithRejectedOnesCrossed) {
-  const tools::MapView& v = layout_->view;
   const auto fixes = tools::read_gps_csv(folder_->path() / "gps.csv");
-  int abnormal = 0;
+  // The scene is long and thin, so the map has details; one shows the fixes rejected at the
+  // tunnel portal x = 40 m, where 0.4 m apart they are 7 px apart (on the overview 2 px: there
+  // only their crosses stand out, the discs under their neighbours' crosses).
+  const auto shown = std::find_if(layout_->details.begin(), layout_->details.end(), [](const tools::MapDetail& d) {
+    return d.caption.find("rejected GNSS fixes") != std::string::npos;
+  });
+  ASSERT_NE(shown, layout_->details.end());
+  const tools::MapView& detail = shown->view;
+  int abnormal = 0, in_detail = 0;
   for (const auto& f : fixes) {
     if (f.gps_class != tools::GpsClass::kAbnormal) continue;
     // Abnormal fixes here are 4 m off the path, clear of the trajectories.
-    const Vector2d px = v.to_pixel(f.p_world.head<2>());
-    EXPECT_TRUE(colour_near(*image_, px, 6.0, pal::kGpsAbnormal));
-    EXPECT_TRUE(colour_near(*image_, px, 3.0, pal::kGpsRejectedMark));
+    EXPECT_TRUE(colour_near(*image_, layout_->view.to_pixel(f.p_world.head<2>()), 3.0, pal::kGpsRejectedMark));
     ++abnormal;
+    const Vector2d px = detail.to_pixel(f.p_world.head<2>());
+    if (!detail.panel.contains(px.x() - 8.0, px.y() - 8.0) || !detail.panel.contains(px.x() + 8.0, px.y() + 8.0))
+      continue;
+    EXPECT_TRUE(colour_near(*image_, px, 6.0, pal::kGpsAbnormal)) << f.p_world.transpose();
+    EXPECT_TRUE(colour_near(*image_, px, 3.0, pal::kGpsRejectedMark)) << f.p_world.transpose();
+    ++in_detail;
   }
   EXPECT_GT(abnormal, 5);
+  EXPECT_GT(in_detail, 5);
 }
 
 TEST(TrajectoryImageBounds, NoEstimatePixelBeyondTheGround) {

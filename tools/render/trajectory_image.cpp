@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "tools/render/map_details.hpp"
 #include "tools/render/map_world.hpp"
 #include "tools/render/gps_class_colour.hpp"
 #include "tools/render/palette.hpp"
@@ -72,7 +73,9 @@ void draw_grid(Canvas& c, const MapView& v, const Eigen::AlignedBox2d& ground) {
   }
 }
 
-void draw_scale_bar(Canvas& c, const MapView& v) {
+// In the bottom-left corner of the panel, or the bottom-right one if fewer of `path`'s points
+// (pixels) fall under it or within 30 px of it there (the start and end labels).
+void draw_scale_bar(Canvas& c, const MapView& v, const std::vector<Vector2d>& path) {
   const double target_m = v.world.sizes().x() / 6.0;
   // The longest 1, 2 or 5 times a power of ten within a sixth of the view.
   const double base = std::pow(10.0, std::floor(std::log10(target_m)));
@@ -80,7 +83,13 @@ void draw_scale_bar(Canvas& c, const MapView& v) {
   for (const double f : {2.0, 5.0})
     if (base * f <= target_m) len = base * f;
   const double px = len * v.px_per_m;
-  const double x0 = v.panel.x0 + 24.0, y0 = v.panel.y1 - 30.0;
+  const double y0 = v.panel.y1 - 30.0;
+  const auto covered = [&](double x0) {
+    const Rect box{x0 - 42.0, y0 - 64.0, x0 + px + 74.0, y0 + 48.0};
+    return std::count_if(path.begin(), path.end(), [&](const Vector2d& q) { return box.contains(q.x(), q.y()); });
+  };
+  const double left = v.panel.x0 + 24.0, right = v.panel.x1 - px - 56.0;
+  const double x0 = right > left && covered(right) < covered(left) ? right : left;
   c.fill_rect(x0 - 12.0, y0 - 34.0, x0 + px + 44.0, y0 + 18.0, Rgba(255, 255, 255, 215));
   for (int k = 0; k < 4; ++k)
     c.fill_rect(x0 + k * px / 4.0, y0, x0 + (k + 1) * px / 4.0, y0 + 8.0,
@@ -186,55 +195,37 @@ void draw_side_panel(Canvas& c, const TrajectoryLayout& L, const RunData& run) {
   }
 }
 
-}  // namespace
-
-TrajectoryLayout trajectory_layout(const RunData& run, ImageSize size) {
-  TrajectoryLayout L;
-  const Vector2d half = 0.5 * run.scenario.world.ground.size;
-  L.ground = Eigen::AlignedBox2d(-half, half);
-  const Rect panel{95.0, kTitleHeight + 10.0, size.width - kLegendWidth - 30.0, size.height - 75.0};
-  L.legend = Rect{panel.x1 + 25.0, panel.y0, size.width - 15.0, panel.y1};
-  // The view holds the ground truth and the planned path; estimates and fixes count only within
-  // the ground, so a diverged estimate cannot shrink the world to a dot.
-  Eigen::AlignedBox2d content;
-  for (const auto& p : run.groundtruth) content.extend(xy(p));
-  for (const auto& w : run.scenario.trajectory.waypoints) content.extend(w);
-  for (const Trajectory* t : {&run.estimate, &run.odometry})
-    for (const auto& p : *t)
-      if (L.ground.contains(xy(p))) content.extend(xy(p));
-  for (const auto& f : run.gps)
-    if (L.ground.contains(Vector2d(f.p_world.head<2>()))) content.extend(Vector2d(f.p_world.head<2>()));
-  L.view = fit_map_view(content, panel);
-  return L;
+// The details' outlines on the overview, each with its letter (under the fixes and trajectories).
+void draw_detail_marks(Canvas& c, const MapView& overview, const std::vector<MapDetail>& details) {
+  TextStyle t;
+  t.size = 17.0;
+  t.weight = FontWeight::kBold;
+  t.colour = palette::kText;
+  t.h = HAlign::kLeft;
+  t.v = VAlign::kBottom;
+  for (const MapDetail& d : details) {
+    const Vector2d a = overview.to_pixel(d.view.world.min()), b = overview.to_pixel(d.view.world.max());
+    c.stroke_rect(a.x(), b.y(), b.x(), a.y(), 2.0, palette::kText);
+    // Above the outline's corner, or inside it where that would leave the panel.
+    const double above = b.y() - 4.0;
+    const double x = std::max(a.x(), overview.panel.x0) + 2.0;
+    c.text(std::string(1, d.letter), x, above - 18.0 > overview.panel.y0 ? above : std::max(b.y(), overview.panel.y0) + 22.0, t);
+  }
 }
 
-Image draw_trajectory_image(Renderer& r, const RunData& run, const RenderOptions& options) {
-  const ImageSize size = options.trajectory;
-  if (size.width < 1200 || size.height < 900)
-    throw std::invalid_argument("trajectory.png of " + std::to_string(size.width) + " x " +
-                                std::to_string(size.height) + " px is too small (at least 1200 x 900)");
-  const TrajectoryLayout L = trajectory_layout(run, size);
-  const MapView& v = L.view;
-  Canvas c(r.gl, r.fonts, size.width, size.height, options.supersample, palette::kBackground);
-
-  TextStyle title;
-  title.size = 30.0;
-  title.weight = FontWeight::kBold;
-  title.colour = palette::kText;
-  c.text(title_of(run), v.panel.x0, 46.0, title);
-  TextStyle sub;
-  sub.size = 19.0;
-  sub.colour = palette::kMutedText;
-  c.text(subtitle_of(run), v.panel.x0, 82.0, sub);
-
-  // The map: off-world background, the ground, then the world, clipped to the panel.
+// One map panel: off-world background, the ground, then the world, the outlines of `details`
+// (on the overview), the fixes and the trajectories, clipped to the panel; its frame, ticks and
+// scale bar.
+void draw_map(Canvas& c, const MapView& v, const RunData& run, const Eigen::AlignedBox2d& ground,
+              const std::vector<MapDetail>& details = {}) {
   const Rect& p = v.panel;
   c.clip(p.x0, p.y0, p.x1, p.y1);
   c.fill_rect(p.x0, p.y0, p.x1, p.y1, palette::kOffWorld);
-  const Vector2d g0 = v.to_pixel(L.ground.min()), g1 = v.to_pixel(L.ground.max());
+  const Vector2d g0 = v.to_pixel(ground.min()), g1 = v.to_pixel(ground.max());
   c.fill_rect(g0.x(), g1.y(), g1.x(), g0.y(), palette::kGround);
-  draw_grid(c, v, L.ground);
+  draw_grid(c, v, ground);
   draw_world_from_above(c, v, run.scenario.world);
+  draw_detail_marks(c, v, details);
 
   // GNSS fixes under the trajectories (they scatter around the path); crosses on rejected ones.
   for (const auto& f : run.gps)
@@ -246,7 +237,7 @@ Image draw_trajectory_image(Renderer& r, const RunData& run, const RenderOptions
   // Trajectories, each clipped to the visible rectangle first (a diverged estimate may be far
   // away); estimates additionally to the ground, the world's extent.
   const Eigen::AlignedBox2d visible = v.world;
-  Eigen::AlignedBox2d on_ground = visible.intersection(L.ground);
+  Eigen::AlignedBox2d on_ground = visible.intersection(ground);
   std::vector<Vector2d> gt;
   for (const auto& q : run.groundtruth) gt.push_back(xy(q));
   stroke_clipped(c, v, gt, visible, kGroundTruthWidth, palette::kGroundTruth);
@@ -295,10 +286,65 @@ Image draw_trajectory_image(Renderer& r, const RunData& run, const RenderOptions
     const Vector2d le = e + 16.0 * d_end;
     c.text("end", le.x(), le.y(), t);
   }
-  draw_scale_bar(c, v);
+  draw_scale_bar(c, v, to_pixels(v, gt));
   c.clear_clip();
   c.stroke_rect(p.x0, p.y0, p.x1, p.y1, 1.5, palette::kFrame);
   draw_map_ticks(c, v);
+}
+
+}  // namespace
+
+TrajectoryLayout trajectory_layout(const RunData& run, ImageSize size) {
+  TrajectoryLayout L;
+  const Vector2d half = 0.5 * run.scenario.world.ground.size;
+  L.ground = Eigen::AlignedBox2d(-half, half);
+  const Rect panel{95.0, kTitleHeight + 10.0, size.width - kLegendWidth - 30.0, size.height - 75.0};
+  L.legend = Rect{panel.x1 + 25.0, panel.y0, size.width - 15.0, panel.y1};
+  // The view holds the ground truth and the planned path; estimates and fixes count only within
+  // the ground, so a diverged estimate cannot shrink the world to a dot.
+  Eigen::AlignedBox2d content;
+  for (const auto& p : run.groundtruth) content.extend(xy(p));
+  for (const auto& w : run.scenario.trajectory.waypoints) content.extend(w);
+  for (const Trajectory* t : {&run.estimate, &run.odometry})
+    for (const auto& p : *t)
+      if (L.ground.contains(xy(p))) content.extend(xy(p));
+  for (const auto& f : run.gps)
+    if (L.ground.contains(Vector2d(f.p_world.head<2>()))) content.extend(Vector2d(f.p_world.head<2>()));
+  MapPanels panels = layout_map_panels(content, panel, run);
+  L.view = panels.overview;
+  L.details = std::move(panels.details);
+  return L;
+}
+
+Image draw_trajectory_image(Renderer& r, const RunData& run, const RenderOptions& options) {
+  const ImageSize size = options.trajectory;
+  if (size.width < 1200 || size.height < 900)
+    throw std::invalid_argument("trajectory.png of " + std::to_string(size.width) + " x " +
+                                std::to_string(size.height) + " px is too small (at least 1200 x 900)");
+  const TrajectoryLayout L = trajectory_layout(run, size);
+  const MapView& v = L.view;
+  Canvas c(r.gl, r.fonts, size.width, size.height, options.supersample, palette::kBackground);
+
+  TextStyle title;
+  title.size = 30.0;
+  title.weight = FontWeight::kBold;
+  title.colour = palette::kText;
+  c.text(title_of(run), v.panel.x0, 46.0, title);
+  TextStyle sub;
+  sub.size = 19.0;
+  sub.colour = palette::kMutedText;
+  c.text(subtitle_of(run), v.panel.x0, 82.0, sub);
+
+  draw_map(c, v, run, L.ground, L.details);
+  TextStyle caption;
+  caption.size = 18.0;
+  caption.weight = FontWeight::kBold;
+  caption.colour = palette::kText;
+  caption.v = VAlign::kBottom;
+  for (const MapDetail& d : L.details) {
+    c.text(d.caption, d.view.panel.x0, d.view.panel.y0 - 8.0, caption);
+    draw_map(c, d.view, run, L.ground);
+  }
   draw_side_panel(c, L, run);
   return c.finish();
 }
