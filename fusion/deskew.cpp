@@ -18,6 +18,12 @@ void check_extrinsic(const Eigen::Isometry3d& T, const char* name) {
   if (!T.matrix().allFinite()) throw std::invalid_argument(std::string(name) + " is not finite");
 }
 
+// What both PoseTrajectory overloads check before touching a point.
+void check_trajectory_arguments(const PoseTrajectory& traj, const Eigen::Isometry3d& T_body_lidar) {
+  check_extrinsic(T_body_lidar, "deskew_scan: T_body_lidar");
+  if (traj.empty()) throw std::invalid_argument("deskew_scan: the trajectory is empty");
+}
+
 // Node spacing of the interpolated map (each node from PoseTrajectory's exact pose). Linear
 // interpolation errs by at most h^2/8 max|y''| with y'' ~ omega^2 range + |acceleration|: 4e-8 m
 // at h = 50 us, 1 rad/s and 100 m, below a float's resolution there (7.6e-6 m); 2000 exact maps
@@ -79,15 +85,13 @@ void deskew_in_place(std::span<sensors::LidarPoint> points, double t_start, doub
 
 void deskew_scan(const sensors::LidarScan& scan, const PoseTrajectory& traj,
                  const Eigen::Isometry3d& T_body_lidar, std::vector<sensors::LidarPoint>& out) {
-  check_extrinsic(T_body_lidar, "deskew_scan: T_body_lidar");
-  if (traj.empty()) throw std::invalid_argument("deskew_scan: the trajectory is empty");
+  check_trajectory_arguments(traj, T_body_lidar);
   out.assign(scan.points.begin(), scan.points.end());
   deskew_in_place(out, scan.t_start, scan.t_end, traj, T_body_lidar);
 }
 
 void deskew_scan(sensors::LidarScan& scan, const PoseTrajectory& traj, const Eigen::Isometry3d& T_body_lidar) {
-  check_extrinsic(T_body_lidar, "deskew_scan: T_body_lidar");
-  if (traj.empty()) throw std::invalid_argument("deskew_scan: the trajectory is empty");
+  check_trajectory_arguments(traj, T_body_lidar);
   deskew_in_place(scan.points, scan.t_start, scan.t_end, traj, T_body_lidar);
 }
 

@@ -80,6 +80,14 @@ void check(bool ok, const char* name, double value) {
   throw std::invalid_argument(os.str());
 }
 
+void check_removal_mask(const DynamicRemovalResult& result, std::size_t n_points) {
+  if (result.removed.size() != n_points) {
+    throw std::invalid_argument("keep_static_points: the removal mask has " +
+                                std::to_string(result.removed.size()) + " entries for " +
+                                std::to_string(n_points) + " points");
+  }
+}
+
 }  // namespace
 
 void validate(const DynamicRemovalConfig& c) {
@@ -262,11 +270,7 @@ DynamicRemovalResult remove_dynamic_points(std::span<const sensors::LidarPoint> 
 
 void keep_static_points(std::span<const sensors::LidarPoint> points,
                         const DynamicRemovalResult& result, std::vector<sensors::LidarPoint>& out) {
-  if (result.removed.size() != points.size()) {
-    throw std::invalid_argument("keep_static_points: the removal mask has " +
-                                std::to_string(result.removed.size()) + " entries for " +
-                                std::to_string(points.size()) + " points");
-  }
+  check_removal_mask(result, points.size());
   out.clear();
   out.reserve(points.size() - result.n_removed);
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -275,11 +279,7 @@ void keep_static_points(std::span<const sensors::LidarPoint> points,
 }
 
 void keep_static_points(std::vector<sensors::LidarPoint>& points, const DynamicRemovalResult& result) {
-  if (result.removed.size() != points.size()) {
-    throw std::invalid_argument("keep_static_points: the removal mask has " +
-                                std::to_string(result.removed.size()) + " entries for " +
-                                std::to_string(points.size()) + " points");
-  }
+  check_removal_mask(result, points.size());
   std::size_t kept = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!result.removed[i]) points[kept++] = points[i];

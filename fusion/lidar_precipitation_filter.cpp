@@ -61,13 +61,11 @@ void PrecipitationFilter::build_image(std::span<const sensors::LidarPoint> point
     if (finite_xyz(p)) ++ring_begin_[p.ring + 1u];
   }
   for (int k = 0; k < kMaxRings; ++k) ring_begin_[k + 1] += ring_begin_[k];
-  order_.resize(ring_begin_[kMaxRings]);
-  entries_.resize(order_.size());
+  entries_.resize(ring_begin_[kMaxRings]);
   // Stable scatter by ring, the entries written with it (ring_begin_[k] walks to the end of ring
   // k, then is shifted back).
   auto place = [&](std::size_t e, std::uint32_t i) {
     const sensors::LidarPoint& p = points[i];
-    order_[e] = i;
     entries_[e] = Entry{p.x, p.y, p.z, p.time};
     slot_[i] = static_cast<std::uint32_t>(e);
   };
@@ -81,6 +79,12 @@ void PrecipitationFilter::build_image(std::span<const sensors::LidarPoint> point
     const std::size_t begin = ring_begin_[k], end = ring_begin_[k + 1];
     const auto by_entry_time = [](const Entry& a, const Entry& b) { return a.time < b.time; };
     if (std::is_sorted(entries_.begin() + begin, entries_.begin() + end, by_entry_time)) continue;
+    // The ring's points in scatter order, recovered from their slots (rarely needed: no copy of
+    // every index is kept for it).
+    order_.resize(entries_.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (slot_[i] >= begin && slot_[i] < end) order_[slot_[i]] = static_cast<std::uint32_t>(i);
+    }
     const auto by_time = [&](std::uint32_t a, std::uint32_t b) { return points[a].time < points[b].time; };
     std::stable_sort(order_.begin() + begin, order_.begin() + end, by_time);
     for (std::size_t e = begin; e < end; ++e) place(e, order_[e]);
