@@ -1,7 +1,7 @@
 // Scenario regression (issues 7 and 8): the GPS policies where the GPS matters, end to end with
 // `afrlio run` on scenarios/tunnel_gnss_long.yaml (its own seed): a car at 15 m/s through a
 // 1200 m tunnel, 80 s without a fix, multipath at both portals. The radar-inertial odometry leaves
-// the tunnel about 2 m low (its pitch drifts with the accelerometer bias); what each policy makes
+// the tunnel about 1.7 m low (its pitch drifts with the accelerometer bias); what each policy makes
 // of the fixes after the exit decides the final trajectory (estimate.tum, smoothed over the run).
 #include <gtest/gtest.h>
 
@@ -39,7 +39,7 @@ TEST_F(LongTunnelGps, AdaptiveBeatsThresholdAndConstant) {
   const double adaptive = ape("afrlio_adaptive");
   std::printf("[tunnel_gnss_long] APE off %.3f constant %.3f threshold %.3f adaptive %.3f m\n",
               off, constant, threshold, adaptive);
-  // Measured (seed 15): off 0.999, constant 1.575, threshold 0.967, adaptive 0.181 m.
+  // Measured (seed 15, session 12): off 0.754, constant 1.500, threshold 0.886, adaptive 0.188 m.
   EXPECT_LE(adaptive, 0.5 * threshold);
   EXPECT_LE(adaptive, 0.2 * constant);
   EXPECT_LT(threshold, constant);
@@ -63,7 +63,7 @@ TEST_F(LongTunnelGps, AdaptiveGatesTheOutliers) {
   ASSERT_GT(g["outliers_gt"].get<int>(), 20) << "the portals gave no multipath";
   std::printf("[tunnel_gnss_long] adaptive outlier recall %.3f, inlier acceptance %.3f\n",
               g["outlier_recall"].get<double>(), g["inlier_acceptance"].get<double>());
-  // Measured 0.980 and 0.934; issue 7 asks at least 0.95 and 0.9.
+  // Measured 0.980 and 0.944; issue 7 asks at least 0.95 and 0.9.
   EXPECT_GE(g["outlier_recall"].get<double>(), 0.95);
   EXPECT_GE(g["inlier_acceptance"].get<double>(), 0.9);
 }
