@@ -116,9 +116,8 @@ MapPanels layout_map_panels(const Eigen::AlignedBox2d& content, const Rect& pane
   out.overview = fit_map_view(content, panel);
   if (content.isEmpty() || !(panel.width() > 0.0) || !(panel.height() > 0.0)) return out;
   // The content's extent as fit_map_view frames it (its margin and minimum).
-  const Vector2d size = content.sizes();
-  const double margin = std::max(8.0, 0.06 * size.maxCoeff());
-  const double cw = std::max(size.x() + 2.0 * margin, 20.0), ch = std::max(size.y() + 2.0 * margin, 20.0);
+  const Vector2d framed = framed_size(content);
+  const double cw = framed.x(), ch = framed.y();
   const double aspect = panel.width() / panel.height();
   const bool wide = cw / ch > kStripAspectFactor * aspect;
   const bool tall = ch / cw > kStripAspectFactor / aspect;

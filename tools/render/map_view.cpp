@@ -5,14 +5,25 @@
 
 namespace afrlio::tools {
 
-MapView fit_map_view(const Eigen::AlignedBox2d& content, const Rect& panel, double min_extent_m) {
-  Eigen::AlignedBox2d box = content;
-  if (box.isEmpty()) box = Eigen::AlignedBox2d(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
-  const Eigen::Vector2d centre = box.center();
-  const Eigen::Vector2d size = box.sizes();
+namespace {
+
+Eigen::AlignedBox2d non_empty(const Eigen::AlignedBox2d& content) {
+  return content.isEmpty() ? Eigen::AlignedBox2d(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()) : content;
+}
+
+}  // namespace
+
+Eigen::Vector2d framed_size(const Eigen::AlignedBox2d& content, double min_extent_m) {
+  const Eigen::Vector2d size = non_empty(content).sizes();
   const double margin = std::max(8.0, 0.06 * size.maxCoeff());
-  double w = std::max(size.x() + 2.0 * margin, min_extent_m);
-  double h = std::max(size.y() + 2.0 * margin, min_extent_m);
+  return {std::max(size.x() + 2.0 * margin, min_extent_m), std::max(size.y() + 2.0 * margin, min_extent_m)};
+}
+
+MapView fit_map_view(const Eigen::AlignedBox2d& content, const Rect& panel, double min_extent_m) {
+  const Eigen::Vector2d centre = non_empty(content).center();
+  const Eigen::Vector2d framed = framed_size(content, min_extent_m);
+  double w = framed.x();
+  double h = framed.y();
   const double aspect = panel.width() / panel.height();
   if (w / h > aspect) {
     h = w / aspect;

@@ -28,6 +28,9 @@ struct MapView {
 // The view that shows `content` (plus a margin) in `panel`: content centred, the rectangle grown
 // along one axis to the panel's aspect ratio, at least `min_extent_m` across.
 MapView fit_map_view(const Eigen::AlignedBox2d& content, const Rect& panel, double min_extent_m = 20.0);
+// The world size fit_map_view frames for `content` before growing it to the panel's aspect ratio:
+// its sizes plus the margin, each at least `min_extent_m`.
+Eigen::Vector2d framed_size(const Eigen::AlignedBox2d& content, double min_extent_m = 20.0);
 
 // Every point of `p_world` in image pixels.
 std::vector<Eigen::Vector2d> to_pixels(const MapView& view, const std::vector<Eigen::Vector2d>& p_world);
