@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "tests/render/pixels.hpp"
 #include "tests/render/run_folder.hpp"
@@ -252,6 +254,36 @@ TEST(TrajectoryImageAlignment, WithoutAnAlignmentTheEstimateIsDrawnAsWritten) {
   ASSERT_GT(3.0 * v.px_per_m, 8.0);  // the offset is wider than the lines
   const int n = static_cast<int>((truth.estimate.size() + 9) / 10);
   EXPECT_GE(estimate_pixels_at(img, v, truth.estimate, 1.0), n - 2);
+}
+
+// Pixels of the text colour in the rows of the scale bar's segments (8 px tall, 30 px above the
+// panel's bottom), in the bottom-left and bottom-right corners of the overview.
+std::pair<std::size_t, std::size_t> scale_bar_pixels(const tools::Image& img, const tools::MapView& v) {
+  const auto dark = [](int, int, tools::Rgb c) { return c == pal::kText; };
+  const int y0 = static_cast<int>(v.panel.y1) - 29, y1 = static_cast<int>(v.panel.y1) - 23;
+  const int xl = static_cast<int>(v.panel.x0), xr = static_cast<int>(v.panel.x1);
+  return {count_where(img, xl, y0, xl + 320, y1, dark), count_where(img, xr - 320, y0, xr, y1, dark)};
+}
+
+TEST(TrajectoryImageScaleBar, LeavesTheCornerThePathStartsIn) {
+  // The demo's road starts at the bottom-left of its overview (x = -10, y = -25 m): the scale bar
+  // goes to the bottom-right. The synthetic drive keeps to the middle: bottom-left, as by default.
+  TempDir a("scalebar-demo"), b("scalebar-synthetic");
+  write_run_folder_for_scenario(a.path(), std::filesystem::path(AFRLIO_SOURCE_DIR) / "scenarios" / "demo.yaml");
+  write_run_folder(b.path());
+  tools::RenderOptions only;
+  only.draw_scene = only.draw_timeline = false;
+  for (const auto* dir : {&a, &b}) tools::render_run(dir->path(), only);
+  const auto [demo_left, demo_right] = scale_bar_pixels(
+      tools::read_png(a.path() / "trajectory.png"), tools::trajectory_layout(tools::load_run(a.path()), {}).view);
+  const auto [syn_left, syn_right] = scale_bar_pixels(
+      tools::read_png(b.path() / "trajectory.png"), tools::trajectory_layout(tools::load_run(b.path()), {}).view);
+  std::printf("[scale bar] dark pixels left / right: demo %zu / %zu, synthetic %zu / %zu\n", demo_left, demo_right,
+              syn_left, syn_right);
+  EXPECT_GT(demo_right, 300u);
+  EXPECT_LT(demo_left, demo_right / 3);
+  EXPECT_GT(syn_left, 300u);
+  EXPECT_LT(syn_right, syn_left / 3);
 }
 
 TEST(TrajectoryImageDeterminism, SameFolderSameBytes) {
