@@ -61,9 +61,12 @@ bool near(const Vector2d& a, const Vector2d& b, double half_extent) {
 // within `half_extent` of `away` do not count.
 std::optional<Interest> rejected_fixes(const RunData& run, double half_extent, const std::optional<Vector2d>& away) {
   std::vector<Vector2d> rejected;
+  std::size_t total = 0;
   for (const GpsFixRecord& f : run.gps) {
+    if (!f.rejected()) continue;
+    ++total;
     const Vector2d p = f.p_world.head<2>();
-    if (f.rejected() && p.allFinite() && !(away && near(p, *away, half_extent))) rejected.push_back(p);
+    if (p.allFinite() && !(away && near(p, *away, half_extent))) rejected.push_back(p);
   }
   std::size_t best_count = 0;
   Vector2d best_sum = Vector2d::Zero();
@@ -81,8 +84,6 @@ std::optional<Interest> rejected_fixes(const RunData& run, double half_extent, c
     }
   }
   if (best_count == 0) return std::nullopt;
-  std::size_t total = 0;
-  for (const GpsFixRecord& f : run.gps) total += f.rejected() ? 1 : 0;
   return Interest{best_sum / static_cast<double>(best_count),
                   std::to_string(best_count) + " of " + std::to_string(total) + " rejected GNSS fixes"};
 }
@@ -128,20 +129,18 @@ MapPanels layout_map_panels(const Eigen::AlignedBox2d& content, const Rect& pane
   // each about an eighth of the scene across (the error closer, to show it 24 px wide).
   const double extent = std::clamp(std::max(cw, ch) / 8.0, 40.0, 300.0);
   std::vector<Interest> interests;
-  std::optional<Vector2d> first;
-  std::optional<double> error;
-  if (auto a = largest_error(run); a && a->error >= kMinDetailError) {
-    first = a->centre;
-    error = a->error;
-    interests.push_back(*a);
-  }
-  const auto add = [&](std::optional<Interest> i) {
-    if (!i || interests.size() >= 2) return;
-    if (!first) first = i->centre;
-    interests.push_back(*i);
+  const auto a = largest_error(run);
+  const bool error_shown = a && a->error >= kMinDetailError;
+  if (error_shown) interests.push_back(*a);
+  // The later ones away from the first detail.
+  const auto first = [&]() -> std::optional<Vector2d> {
+    if (interests.empty()) return std::nullopt;
+    return interests.front().centre;
   };
-  add(rejected_fixes(run, 0.5 * extent, first));
-  add(first_radar_switch(run, 0.5 * extent, first));
+  if (auto b = rejected_fixes(run, 0.5 * extent, first())) interests.push_back(*b);
+  if (interests.size() < 2) {
+    if (auto c = first_radar_switch(run, 0.5 * extent, first())) interests.push_back(*c);
+  }
   if (interests.empty()) return out;
 
   const double n = static_cast<double>(interests.size());
@@ -172,8 +171,9 @@ MapPanels layout_map_panels(const Eigen::AlignedBox2d& content, const Rect& pane
     MapDetail d;
     d.letter = static_cast<char>('A' + k);
     double e = extent;
-    if (k == 0 && error) {
-      e = std::clamp(std::max(slots[k].width(), slots[k].height()) * *error / kErrorPx, kMinDetailExtent, extent);
+    if (k == 0 && error_shown) {
+      const double px = std::max(slots[k].width(), slots[k].height());
+      e = std::clamp(px * interests[k].error / kErrorPx, kMinDetailExtent, extent);
     }
     d.view = detail_view(interests[k].centre, e, slots[k]);
     d.caption = std::string(1, d.letter) + "  " + interests[k].caption;
