@@ -1,6 +1,10 @@
 // Speed of the pre-processing on real simulator frames (issue 5 budgets: radar pre-processing
 // <= 1 ms per frame, deskew + dynamic removal <= 3 ms per scan): frames of crowd.yaml and
 // traffic.yaml recorded once from the bridge, then processed in a loop.
+#include <algorithm>
+#include <optional>
+#include <vector>
+
 #include <benchmark/benchmark.h>
 
 #include "fusion/radar_tracks.hpp"
@@ -36,6 +40,27 @@ Eigen::Isometry3d pose(const sensors::BodyState& b) {
   T.linear() = b.q_world_body.toRotationMatrix();
   T.translation() = b.p_world_body;
   return T;
+}
+
+// The IMU samples from t0 to t_end + 0.02 s and the trajectory they integrate to from the true
+// state at t0 (the deskew's input); no trajectory when there are no samples.
+struct ImuWindow {
+  std::vector<sensors::ImuSample> samples;
+  std::optional<fusion::PoseTrajectory> traj;
+};
+ImuWindow imu_window(const worldtest::Recording& rec, double t0, double t_end) {
+  ImuWindow w;
+  for (const auto& s : rec.imu)
+    if (s.t >= t0 && s.t <= t_end + 0.02) w.samples.push_back(s);
+  if (w.samples.empty()) return w;
+  const auto b0 = rec.sim.trajectory->at(t0);
+  fusion::ImuState x0;
+  x0.t = t0;
+  x0.R_world_body = b0.q_world_body.toRotationMatrix();
+  x0.p_world_body = b0.p_world_body;
+  x0.v_world = b0.v_world;
+  w.traj = fusion::PoseTrajectory::from_imu(x0, w.samples, t_end);
+  return w;
 }
 
 // The radar step as the pipeline runs it: pre-processing, then the tracks (fusion/radar_tracks.hpp).
@@ -74,18 +99,10 @@ void BM_LidarDeskewRemovalWorld(benchmark::State& state) {
   for (const auto& l : rec.lidar) {
     while (r + 1 < rec.radar.size() && rec.radar[r + 1].scan.t <= l.scan.t_end) ++r;
     if (rec.radar[r].scan.t > l.scan.t_end) continue;
-    const double t0 = std::min(l.scan.t_start, rec.radar[r].scan.t) - 0.01;
-    const auto b0 = rec.sim.trajectory->at(t0);
-    fusion::ImuState x0;
-    x0.t = t0;
-    x0.R_world_body = b0.q_world_body.toRotationMatrix();
-    x0.p_world_body = b0.p_world_body;
-    x0.v_world = b0.v_world;
-    std::vector<sensors::ImuSample> samples;
-    for (const auto& s : rec.imu)
-      if (s.t >= t0 && s.t <= l.scan.t_end + 0.02) samples.push_back(s);
-    inputs.push_back({&l, &rec.radar[r], pre.process(rec.radar[r].scan, samples.front().gyro),
-                      fusion::PoseTrajectory::from_imu(x0, samples, l.scan.t_end)});
+    ImuWindow w = imu_window(rec, std::min(l.scan.t_start, rec.radar[r].scan.t) - 0.01, l.scan.t_end);
+    if (!w.traj) continue;
+    inputs.push_back(
+        {&l, &rec.radar[r], pre.process(rec.radar[r].scan, w.samples.front().gyro), std::move(*w.traj)});
   }
   fusion::LidarPreprocessResult out;
   const fusion::DynamicRemovalConfig config;
@@ -122,18 +139,9 @@ void BM_LidarDeskewRemovalTracksWorld(benchmark::State& state) {
       auto frame = pre.process(f.scan, worldtest::imu_at(rec.imu, f.scan.t).gyro);
       tracker.update(f.scan, frame, pose(f.body) * rec.rig.T_body_radar);
     }
-    const double t0 = l.scan.t_start - 0.01;
-    const auto b0 = rec.sim.trajectory->at(t0);
-    fusion::ImuState x0;
-    x0.t = t0;
-    x0.R_world_body = b0.q_world_body.toRotationMatrix();
-    x0.p_world_body = b0.p_world_body;
-    x0.v_world = b0.v_world;
-    std::vector<sensors::ImuSample> samples;
-    for (const auto& s : rec.imu)
-      if (s.t >= t0 && s.t <= l.scan.t_end + 0.02) samples.push_back(s);
-    if (samples.empty()) continue;
-    inputs.push_back({&l, tracker, fusion::PoseTrajectory::from_imu(x0, samples, l.scan.t_end)});
+    ImuWindow w = imu_window(rec, l.scan.t_start - 0.01, l.scan.t_end);
+    if (!w.traj) continue;
+    inputs.push_back({&l, tracker, std::move(*w.traj)});
   }
   fusion::LidarPreprocessResult out;
   const fusion::DynamicRemovalConfig config;
