@@ -88,9 +88,7 @@ Image draw_box_plot(Renderer& r, const std::string& title, const BoxGroups& grou
                     const BoxPlotOptions& options) {
   if (groups.empty()) throw std::invalid_argument("a box plot needs at least one group");
   const ImageSize size = options.size;
-  if (size.width < 400 || size.height < 300)
-    throw std::invalid_argument("a box plot of " + std::to_string(size.width) + " x " +
-                                std::to_string(size.height) + " px is too small (at least 400 x 300)");
+  require_size(size, 400, 300, "a box plot");
   std::vector<BoxStats> stats;
   for (const auto& g : groups) stats.push_back(box_stats(g.second));
   const BoxPlotLayout L = box_plot_layout(groups, size);
@@ -151,12 +149,8 @@ Image draw_box_plot(Renderer& r, const std::string& title, const BoxGroups& grou
   c.clear_clip();
   for (std::size_t k = 0; k < groups.size(); ++k) {
     const double cx = L.centre_x[k];
-    TextStyle name;
-    name.size = 18.0;
-    name.weight = FontWeight::kBold;
-    name.colour = palette::kText;
-    name.h = HAlign::kCenter;
-    name.v = VAlign::kTop;
+    const TextStyle name{.size = 18.0, .colour = palette::kText, .weight = FontWeight::kBold, .h = HAlign::kCenter,
+                         .v = VAlign::kTop};
     c.text(groups[k].first, cx, area.y1 + 12.0, name);
     TextStyle n = name;
     n.size = 15.0;

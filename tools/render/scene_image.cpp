@@ -181,9 +181,7 @@ SceneCamera scene_camera(const RunData& run, ImageSize size) {
 
 Image draw_scene_image(Renderer& r, const RunData& run, const RenderOptions& options) {
   const ImageSize size = options.scene;
-  if (size.width < 800 || size.height < 600)
-    throw std::invalid_argument("scene.png of " + std::to_string(size.width) + " x " +
-                                std::to_string(size.height) + " px is too small (at least 800 x 600)");
+  require_size(size, 800, 600, "scene.png");
   const SceneCamera cam = scene_camera(run, size);
   Canvas c(r.gl, r.fonts, size.width, size.height, options.supersample, kSky);
   c.begin_3d(cam.projection, cam.view);

@@ -140,9 +140,7 @@ TimelineLayout timeline_layout(const RunData& run, ImageSize size) {
 
 Image draw_timeline_image(Renderer& r, const RunData& run, const RenderOptions& options) {
   const ImageSize size = options.timeline;
-  if (size.width < 800 || size.height < 700)
-    throw std::invalid_argument("timeline.png of " + std::to_string(size.width) + " x " +
-                                std::to_string(size.height) + " px is too small (at least 800 x 700)");
+  require_size(size, 800, 700, "timeline.png");
   const TimelineLayout L = timeline_layout(run, size);
   Canvas c(r.gl, r.fonts, size.width, size.height, options.supersample, palette::kBackground);
   const RunSummary& s = run.summary;

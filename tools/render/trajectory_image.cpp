@@ -197,12 +197,8 @@ void draw_side_panel(Canvas& c, const TrajectoryLayout& L, const RunData& run) {
 
 // The details' outlines on the overview, each with its letter (under the fixes and trajectories).
 void draw_detail_marks(Canvas& c, const MapView& overview, const std::vector<MapDetail>& details) {
-  TextStyle t;
-  t.size = 17.0;
-  t.weight = FontWeight::kBold;
-  t.colour = palette::kText;
-  t.h = HAlign::kLeft;
-  t.v = VAlign::kBottom;
+  const TextStyle t{.size = 17.0, .colour = palette::kText, .weight = FontWeight::kBold, .h = HAlign::kLeft,
+                    .v = VAlign::kBottom};
   for (const MapDetail& d : details) {
     const Vector2d a = overview.to_pixel(d.view.world.min()), b = overview.to_pixel(d.view.world.max());
     c.stroke_rect(a.x(), b.y(), b.x(), a.y(), 2.0, palette::kText);
@@ -318,9 +314,7 @@ TrajectoryLayout trajectory_layout(const RunData& run, ImageSize size) {
 
 Image draw_trajectory_image(Renderer& r, const RunData& run, const RenderOptions& options) {
   const ImageSize size = options.trajectory;
-  if (size.width < 1200 || size.height < 900)
-    throw std::invalid_argument("trajectory.png of " + std::to_string(size.width) + " x " +
-                                std::to_string(size.height) + " px is too small (at least 1200 x 900)");
+  require_size(size, 1200, 900, "trajectory.png");
   const TrajectoryLayout L = trajectory_layout(run, size);
   const MapView& v = L.view;
   Canvas c(r.gl, r.fonts, size.width, size.height, options.supersample, palette::kBackground);
