@@ -75,15 +75,20 @@ void PrecipitationFilter::build_image(std::span<const sensors::LidarPoint> point
   ring_begin_[0] = 0;
   // Each ring in time order: the firing order already, usually; otherwise sorted stably and its
   // entries written again.
+  bool have_order = false;
   for (int k = 0; k < kMaxRings; ++k) {
     const std::size_t begin = ring_begin_[k], end = ring_begin_[k + 1];
     const auto by_entry_time = [](const Entry& a, const Entry& b) { return a.time < b.time; };
     if (std::is_sorted(entries_.begin() + begin, entries_.begin() + end, by_entry_time)) continue;
-    // The ring's points in scatter order, recovered from their slots (rarely needed: no copy of
-    // every index is kept for it).
-    order_.resize(entries_.size());
-    for (std::size_t i = 0; i < n; ++i) {
-      if (slot_[i] >= begin && slot_[i] < end) order_[slot_[i]] = static_cast<std::uint32_t>(i);
+    // Every entry's point, recovered from the slots once, at the first unsorted ring (rarely
+    // needed: no copy of every index is kept for it). A sorted ring's entries are placed in the
+    // order written here, so it stays the inverse of slot_.
+    if (!have_order) {
+      order_.resize(entries_.size());
+      for (std::size_t i = 0; i < n; ++i) {
+        if (slot_[i] != kNone) order_[slot_[i]] = static_cast<std::uint32_t>(i);
+      }
+      have_order = true;
     }
     const auto by_time = [&](std::uint32_t a, std::uint32_t b) { return points[a].time < points[b].time; };
     std::stable_sort(order_.begin() + begin, order_.begin() + end, by_time);

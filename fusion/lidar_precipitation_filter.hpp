@@ -100,7 +100,7 @@ class PrecipitationFilter {
   std::vector<std::uint32_t> ring_begin_;  // entries of ring k: ring_begin_[k] .. ring_begin_[k + 1]
   std::vector<Entry> entries_;
   std::vector<std::uint32_t> slot_;        // entry of each input point (kNone if not finite)
-  std::vector<std::uint32_t> order_;       // an unsorted ring's point indices, while it is sorted
+  std::vector<std::uint32_t> order_;       // the point of each entry (built only if a ring is unsorted)
   std::vector<std::uint8_t> mask_;
 };
 
