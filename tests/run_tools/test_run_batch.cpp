@@ -121,6 +121,7 @@ TEST(RunBatch, RunsEverySeedAndReadsItsMetrics) {
   for (std::size_t i = 0; i < 4; ++i) {
     const auto& r = out.runs[i];
     EXPECT_EQ(r.status, RunStatus::kOk) << r.reason;
+    EXPECT_TRUE(r.reason.empty()) << r.reason;  // summary.json writes a reason only for failures
     EXPECT_EQ(r.spec.seed, i + 1);  // spec order, whatever the completion order
     EXPECT_DOUBLE_EQ(r.metrics["ape_rmse_m"].get<double>(), double(i + 1) / 10.0);
     EXPECT_TRUE(run_folder_complete(r.spec.folder));

@@ -60,6 +60,7 @@ std::string log_tail(const std::filesystem::path& file) {
 // Fills status / reason / metrics from the folder after the child exited `ok`.
 void read_outcome(RunResult& r, bool exited_ok, const std::string& exit_error) {
   const auto& dir = r.spec.folder;
+  r.reason.clear();  // the placeholder set before the run ("not run: ...")
   if (!exited_ok) {
     r.status = RunStatus::kCrashed;
     const std::string tail = log_tail(dir / kRunLog);
