@@ -66,7 +66,7 @@ Odometry::Impl::Impl(const OdometryConfig& c, const Extrinsics& e)
       radar_model(radar_map, c.radar_match),
       doppler(e.T_body_radar, c.doppler),
       radar_preprocessor(c.radar, e.T_body_radar),
-      downsampler(c.lidar_input.scan_leaf_size),
+      downsampler(c.lidar_input.scan_leaf_size, c.degeneracy_from_scan && c.degeneracy_leaf_fit),
       point_downsampler(c.lidar_input.scan_leaf_size),
       detector(c.degradation),
       last_lidar_t(-std::numeric_limits<double>::infinity()),

@@ -149,6 +149,13 @@ struct OdometryConfig {
   // and caused a false radar spell (17.1-18.5 s); capped at 30 (surfaces within ~8 m weigh as at
   // 8 m) it reads 0.010-0.012 and the tunnel and smoke switches are unchanged.
   double degeneracy_max_returns = 30.0;
+  // The degeneracy normals checked against the scan voxels' raw returns: a point whose own voxel
+  // holds enough of them takes its normal from them, and a dense point's neighbourhood plane
+  // stands only if the returns of its voxels lie on it. The voxel centroids of two surfaces can make a plane
+  // neither is (a wall's foot: fusion/degeneracy_evidence.hpp; mixed_dynamic's corridor read
+  // 0.013 by the median against the truth's < 1e-3). Needs the centroid downsampler (not
+  // keep_measured_points).
+  bool degeneracy_leaf_fit = true;
   // Add the fitted plane's own uncertainty (from its neighbour count and extent) to each
   // point-to-plane residual's variance (fusion/odometry_lidar_model.hpp).
   bool lidar_plane_uncertainty = true;

@@ -198,9 +198,12 @@ void Odometry::Impl::process_lidar(const sensors::LidarScan& scan, LidarFrameRep
           degeneracy_returns.push_back(static_cast<double>(n));
         }
       }
+      // The voxels' raw returns test the fits (OdometryConfig::degeneracy_leaf_fit).
+      const bool leaf_fit = config.degeneracy_leaf_fit && !config.lidar_input.keep_measured_points;
       const DegeneracyScatter d =
           degeneracy_normal_scatter(scan_map, scan_ds, degeneracy_returns, lidar_map,
-                                    T_world_body * extrinsics.T_body_lidar, degeneracy);
+                                    T_world_body * extrinsics.T_body_lidar, degeneracy,
+                                    leaf_fit ? &downsampler : nullptr);
       report.min_normalized_eigenvalue = min_normalized_eigenvalue(d.scatter);
       if (config.degeneracy_keep_scan_only) {
         report.min_normalized_eigenvalue =

@@ -104,8 +104,14 @@ class VoxelMap {
 // leaf, in order of the leaves' first point. Buffers are reused between calls.
 class VoxelDownsampler {
  public:
-  // Throws std::invalid_argument for a non-positive leaf size.
-  explicit VoxelDownsampler(double leaf_size);
+  // The raw points of one leaf: how many, and their covariance (m^2).
+  struct LeafSpread {
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+    int count = 0;
+  };
+  // Throws std::invalid_argument for a non-positive leaf size. With track_spread each leaf also
+  // keeps its points' second moments (spread()); six sums more a point.
+  explicit VoxelDownsampler(double leaf_size, bool track_spread = false);
   // Non-finite points are dropped. `out` is overwritten.
   void apply(std::span<const Eigen::Vector3d> in, std::vector<Eigen::Vector3d>& out);
   // The same from a scan's points (their x, y, z): no copy of the scan into vectors first.
@@ -115,15 +121,27 @@ class VoxelDownsampler {
   // output point `hint` (p's own, for an output point) is tried before the hash table.
   std::size_t count_at(const Eigen::Vector3d& p, std::size_t hint = kNoHint) const;
   static constexpr std::size_t kNoHint = ~std::size_t{0};
+  // The points of output point i's leaf in the last apply(). Throws std::logic_error without
+  // track_spread and std::out_of_range for i past the output.
+  const LeafSpread& spread(std::size_t i) const;
+  // The same for the leaf that holds p (nullptr if none; the leaf of output point `hint` first).
+  const LeafSpread* spread_at(const Eigen::Vector3d& p, std::size_t hint = kNoHint) const;
+  bool tracks_spread() const { return track_spread_; }
+  std::size_t output_size() const { return sums_.size(); }  // of the last apply()
 
  private:
   template <class Point>
   void apply_points(std::span<const Point> in, std::vector<Eigen::Vector3d>& out);
 
   double inv_leaf_;
+  bool track_spread_;
   FlatHashMap<std::uint32_t> index_;
   std::vector<Eigen::Vector4d> sums_;  // xyz sum, count
   std::vector<std::uint64_t> keys_;    // per output: its leaf's key
+  // With track_spread, per output: the leaf's first point, then xx xy xz yy yz zz summed about it
+  // (a leaf-sized offset: no cancellation at 100 m ranges).
+  std::vector<Eigen::Matrix<double, 9, 1>> moments_;
+  std::vector<LeafSpread> spreads_;  // per output, from moments_ at the end of apply()
 };
 
 }  // namespace afrlio::fusion

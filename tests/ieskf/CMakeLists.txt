@@ -20,6 +20,10 @@ afrlio_add_test(NAME test_ieskf_voxel_map
   SOURCES test_voxel_map.cpp
   LIBS afrlio_fusion afrlio_ieskf_test_support)
 
+afrlio_add_test(NAME test_ieskf_degeneracy_evidence
+  SOURCES test_degeneracy_evidence.cpp
+  LIBS afrlio_fusion)
+
 afrlio_add_test(NAME test_ieskf_initialization
   SOURCES test_initialization.cpp
   LIBS afrlio_fusion)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <tuple>
 
 #include <gtest/gtest.h>
@@ -306,6 +307,42 @@ TEST(VoxelDownsampler, CentroidPerLeaf) {
   EXPECT_EQ(again, out);
   ds.apply(std::vector<Eigen::Vector3d>{}, again);
   EXPECT_TRUE(again.empty());
+}
+
+TEST(VoxelDownsampler, LeafSpreadIsTheLeafsCovariance) {
+  // Far from the origin (100 m, as a VLP-16's far returns): the moments about each leaf's first
+  // point keep the covariance exact to well below the noise.
+  sensors::Rng rng(16);
+  auto pts = random_points(rng, 20000, 3.0);
+  for (auto& p : pts) p += Eigen::Vector3d(100.0, -80.0, 5.0);
+  VoxelDownsampler ds(0.5, /*track_spread=*/true);
+  std::vector<Eigen::Vector3d> out;
+  ds.apply(pts, out);
+  std::map<std::tuple<int, int, int>, std::vector<Eigen::Vector3d>> leaves;
+  for (const auto& p : pts) {
+    const Eigen::Vector3i c = (p / 0.5).array().floor().cast<int>();
+    leaves[std::make_tuple(c.x(), c.y(), c.z())].push_back(p);
+  }
+  ASSERT_EQ(out.size(), leaves.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Eigen::Vector3i c = (out[i] / 0.5).array().floor().cast<int>();
+    const auto& members = leaves.at(std::make_tuple(c.x(), c.y(), c.z()));
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : members) mean += p;
+    mean /= static_cast<double>(members.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : members) cov += (p - mean) * (p - mean).transpose();
+    cov /= static_cast<double>(members.size());
+    const VoxelDownsampler::LeafSpread s = ds.spread(i);
+    EXPECT_EQ(s.count, static_cast<int>(members.size()));
+    EXPECT_LT((s.covariance - cov).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_EQ(ds.spread_at(out[i]), &ds.spread(i));  // by position, as the degeneracy test looks it up
+  }
+  EXPECT_EQ(ds.spread_at(Eigen::Vector3d::Zero()), nullptr);  // no point there
+  EXPECT_THROW(ds.spread(out.size()), std::out_of_range);
+  VoxelDownsampler plain(0.5);
+  plain.apply(pts, out);
+  EXPECT_THROW(plain.spread(0), std::logic_error);
 }
 
 }  // namespace

@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
       options.config.degeneracy_map_assist = false;
     }
     else if (a == "--deg-map-assist") options.config.degeneracy_map_assist = true;
+    else if (a == "--no-leaf-fit") options.config.degeneracy_leaf_fit = false;
+    else if (a.rfind("--deg-stride=", 0) == 0) options.config.degeneracy_stride = std::stoi(a.substr(13));
     else if (a == "--no-keep-scan-only") options.config.degeneracy_keep_scan_only = false;
     else if (a.rfind("--deg-max-returns=", 0) == 0) options.config.degeneracy_max_returns = std::stod(a.substr(18));
     else if (a == "--deg-unweighted") options.config.degeneracy_weight_by_returns = false;
