@@ -98,7 +98,24 @@ TEST(DegeneracyEvidence, LeafFitsSeeNoNormalAlongACorridor) {
   std::printf("corridor: min normalised eigenvalue %.5f with leaf fits, %.5f without\n", eig_leaves, eig_without);
 }
 
-TEST(DegeneracyEvidence, LeafSpanSizeIsChecked) {
+TEST(DegeneracyEvidence, SparseVoxelsKeepTheNeighbourhoodFits) {
+  // A point whose voxel holds fewer than leaf_min_returns returns is fitted and kept as without
+  // the leaves: with the threshold above every voxel's count, the scatter is the same to the bit.
+  sensors::Rng rng(5);
+  Scene s;
+  build(corridor(rng), s);
+  DegeneracyScatterConfig c = config();
+  c.leaf_min_returns = 1 << 30;
+  const DegeneracyScatter with_leaves = degeneracy_normal_scatter(
+      s.scan_map, s.centroids, s.returns, s.no_map, Eigen::Isometry3d::Identity(), c, &s.leaves);
+  const DegeneracyScatter without = degeneracy_normal_scatter(s.scan_map, s.centroids, s.returns, s.no_map,
+                                                              Eigen::Isometry3d::Identity(), c);
+  EXPECT_EQ(with_leaves.leaf_planes + with_leaves.leaf_edges + with_leaves.off_surface, 0);
+  EXPECT_EQ(with_leaves.scatter, without.scatter);
+  EXPECT_EQ(with_leaves.scan_planes, without.scan_planes);
+}
+
+TEST(DegeneracyEvidence, LeavesAndConfigAreChecked) {
   sensors::Rng rng(4);
   Scene s;
   build(corridor(rng), s);
