@@ -138,11 +138,8 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
   const double scan_d2 = config.scan_fit.max_neighbour_distance * config.scan_fit.max_neighbour_distance;
   // A dense point's neighbourhood fit stands if the raw returns behind it lie on it (see the
   // header); sparse points (far surfaces, a return or a few a voxel) keep theirs.
-  const auto on_returns = [&](std::size_t i, const Neighbours& n, const LidarPlaneModel::PlaneFit& f) {
-    if (leaves == nullptr || leaves->spread(i).count < config.leaf_min_returns ||
-        on_raw_returns(*leaves, n, f.plane, config)) {
-      return true;
-    }
+  const auto on_returns = [&](bool dense, const Neighbours& n, const LidarPlaneModel::PlaneFit& f) {
+    if (!dense || on_raw_returns(*leaves, n, f.plane, config)) return true;
     ++out.off_surface;
     return false;
   };
@@ -152,8 +149,11 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
   for (std::size_t i = 0; i < points_sensor.size(); i += step) {
     const Eigen::Vector3d& p = points_sensor[i];
     ++out.tested;
-    if (leaves != nullptr && leaves->spread(i).count >= config.leaf_min_returns) {
-      switch (const LeafFit leaf = fit_leaf(leaves->spread(i), p, config); leaf.kind) {
+    // Dense: the point's own voxel holds enough returns to tell its surfaces (see the header).
+    const VoxelDownsampler::LeafSpread* own = leaves != nullptr ? &leaves->spread(i) : nullptr;
+    const bool dense = own != nullptr && own->count >= config.leaf_min_returns;
+    if (dense) {
+      switch (const LeafFit leaf = fit_leaf(*own, p, config); leaf.kind) {
         case LeafFit::kPlane: {
           const Eigen::Matrix3d nn = debiased_outer(leaf.fit, config.scan_fit);
           out.scatter.noalias() += weight(i) * nn;
@@ -183,7 +183,7 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
     } else {
       scan_map.knn(p, config.scan_fit.neighbours, config.scan_fit.max_neighbour_distance, nb);
     }
-    if (const auto f = LidarPlaneModel::fit(nb, config.scan_fit, config.min_planarity); f && on_returns(i, nb, *f)) {
+    if (const auto f = LidarPlaneModel::fit(nb, config.scan_fit, config.min_planarity); f && on_returns(dense, nb, *f)) {
       const Eigen::Matrix3d nn = debiased_outer(*f, config.scan_fit);
       out.scatter.noalias() += weight(i) * nn;
       out.scan_only.noalias() += nn;
@@ -197,7 +197,7 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
         scan_map.knn(p, wide.neighbours, wide.max_neighbour_distance, nb_wide);
       }
       const auto f = LidarPlaneModel::fit(nb_wide, wide, config.min_planarity);
-      if (f && on_returns(i, nb_wide, *f)) {
+      if (f && on_returns(dense, nb_wide, *f)) {
         out.scatter.noalias() += weight(i) * debiased_outer(*f, wide);
         ++out.wide_planes;
         continue;
