@@ -12,14 +12,6 @@
 namespace afrlio::fusion {
 namespace {
 
-// n n^T of a fitted plane less the expected tilt of its normal by the noise (the same debiasing
-// as LidarPlaneModel's scatters: variance sigma^2 / (k l) towards each in-plane axis).
-Eigen::Matrix3d debiased_outer(const LidarPlaneModel::PlaneFit& f, const PointToPlaneConfig& config) {
-  const double var_fit = std::max(f.plane.rms * f.plane.rms, config.range_sigma * config.range_sigma) / f.count;
-  return f.plane.normal * f.plane.normal.transpose() - (var_fit / f.l_mid) * f.e_mid * f.e_mid.transpose() -
-         (var_fit / f.l_max) * f.e_max * f.e_max.transpose();
-}
-
 // A voxel's own raw returns as a surface (fusion/degeneracy_evidence.hpp): a plane, two surfaces
 // (an edge: no normal) or too narrow to tell (one ring).
 struct LeafFit {
@@ -155,7 +147,7 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
     if (dense) {
       switch (const LeafFit leaf = fit_leaf(*own, p, config); leaf.kind) {
         case LeafFit::kPlane: {
-          const Eigen::Matrix3d nn = debiased_outer(leaf.fit, config.scan_fit);
+          const Eigen::Matrix3d nn = LidarPlaneModel::debiased_normal_outer(leaf.fit, config.scan_fit);
           out.scatter.noalias() += weight(i) * nn;
           out.scan_only.noalias() += nn;
           ++out.leaf_planes;
@@ -184,7 +176,7 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
       scan_map.knn(p, config.scan_fit.neighbours, config.scan_fit.max_neighbour_distance, nb);
     }
     if (const auto f = LidarPlaneModel::fit(nb, config.scan_fit, config.min_planarity); f && on_returns(dense, nb, *f)) {
-      const Eigen::Matrix3d nn = debiased_outer(*f, config.scan_fit);
+      const Eigen::Matrix3d nn = LidarPlaneModel::debiased_normal_outer(*f, config.scan_fit);
       out.scatter.noalias() += weight(i) * nn;
       out.scan_only.noalias() += nn;
       ++out.scan_planes;
@@ -198,7 +190,7 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
       }
       const auto f = LidarPlaneModel::fit(nb_wide, wide, config.min_planarity);
       if (f && on_returns(dense, nb_wide, *f)) {
-        out.scatter.noalias() += weight(i) * debiased_outer(*f, wide);
+        out.scatter.noalias() += weight(i) * LidarPlaneModel::debiased_normal_outer(*f, wide);
         ++out.wide_planes;
         continue;
       }
@@ -219,7 +211,7 @@ DegeneracyScatter degeneracy_normal_scatter(const VoxelMap& scan_map, std::span<
     g.plane.normal = R * f->plane.normal;
     g.e_mid = R * f->e_mid;
     g.e_max = R * f->e_max;
-    out.scatter.noalias() += weight(i) * debiased_outer(g, config.map_fit);
+    out.scatter.noalias() += weight(i) * LidarPlaneModel::debiased_normal_outer(g, config.map_fit);
     ++out.map_planes;
   }
   return out;

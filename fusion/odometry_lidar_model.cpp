@@ -15,16 +15,13 @@ namespace {
 // Below this middle eigenvalue (m^2) the neighbours are on a line (fit_plane()'s test).
 constexpr double kMinSpread = 1e-4;
 
-// n n^T of a fitted plane less the expected tilt of its normal by the noise: variance
-// sigma^2 / (k l) towards each in-plane axis (the slope of a k-point least-squares fit), which
-// adds that much along the axis to E[n n^T].
-Eigen::Matrix3d debiased_normal_outer(const LidarPlaneModel::PlaneFit& f, const PointToPlaneConfig& config) {
+}  // namespace
+
+Eigen::Matrix3d LidarPlaneModel::debiased_normal_outer(const PlaneFit& f, const PointToPlaneConfig& config) {
   const double var_fit = std::max(f.plane.rms * f.plane.rms, config.range_sigma * config.range_sigma) / f.count;
   return f.plane.normal * f.plane.normal.transpose() - (var_fit / f.l_mid) * f.e_mid * f.e_mid.transpose() -
          (var_fit / f.l_max) * f.e_max * f.e_max.transpose();
 }
-
-}  // namespace
 
 Eigen::Matrix3d LidarPlaneModel::scan_normal_scatter(const VoxelMap& scan_map, std::span<const Eigen::Vector3d> points,
                                                      const PointToPlaneConfig& config, double min_planarity,

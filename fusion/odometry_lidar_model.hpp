@@ -78,6 +78,11 @@ class LidarPlaneModel : public MeasurementModel {
   // max_plane_distance from the plane) plus the two-direction test above.
   static std::optional<PlaneFit> fit(const Neighbours& neighbours, const PointToPlaneConfig& config,
                                      double min_planarity);
+  // n n^T of a fitted plane less the expected tilt of its normal by the noise: variance
+  // sigma^2 / (k l) towards each in-plane axis (the slope of a k-point least-squares fit, sigma the
+  // fit's RMS or the range noise, whichever is larger), which adds that much along the axis to
+  // E[n n^T]. Every normal scatter of the front end sums these (also fusion/degeneracy_evidence.hpp).
+  static Eigen::Matrix3d debiased_normal_outer(const PlaneFit& fit, const PointToPlaneConfig& config);
   // sum over the points of a scan of n n^T less the fit noise (as normal_scatter()), with each
   // point's plane fitted to its neighbours in the scan itself (scan_map holds the same points),
   // so that it describes what the LiDAR sees now rather than what the map has already matched
