@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "fusion/detail/sorted_lanes.hpp"
 
 namespace afrlio::fusion {
 namespace {
@@ -81,6 +84,10 @@ std::uint32_t VoxelMap::acquire_cell(const Eigen::Vector3i& coords, std::uint64_
     slot = free_slots_.back();
     free_slots_.pop_back();
   } else {
+    // The kNN lists a point by its 32-bit index in the pool (fusion/detail/sorted_lanes.hpp).
+    if (pool_.size() + static_cast<std::size_t>(capacity_) > static_cast<std::size_t>(INT32_MAX)) {
+      throw std::length_error("VoxelMap: the map outgrew 2^31 leaves; shrink local_half_extent.");
+    }
     slot = static_cast<std::uint32_t>(cells_.size());
     cells_.emplace_back();
     pool_.resize(pool_.size() + static_cast<std::size_t>(capacity_));
@@ -170,10 +177,9 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
   if (!centre_cell) return;
   const Eigen::Vector3f qf = query.cast<float>();
   const double max_d2 = max_distance * max_distance;
-  double bound = max_d2;  // squared distance of the k-th found, or max_d2 until k are found
   // The same test on a point's float distance as one comparison: until k are found, d2 <= max_d2
   // (d2 below the next float up from the largest float not above max_d2); then d2 below the k-th.
-  float accept_below = float_above(max_d2);
+  const float empty = float_above(max_d2);
 
   // Distance from the query to the faces of its own cell: ring s >= 1 is at least
   // (s - 1) * cell_size + gap away.
@@ -198,94 +204,102 @@ void VoxelMap::knn(const Eigen::Vector3d& query, int k, double max_distance, Nei
   const double* t0 = table[0].data() + kTabled;  // t0[o]: axis 0 at offset o, |o| <= kTabled
   const double* t1 = table[1].data() + kTabled;
   const double* t2 = table[2].data() + kTabled;
-
-  // The found points, sorted: their squared distances after a sentinel (-inf: the insertion's
-  // shift loop needs no index test), the points by address; both copied to out at the end.
-  std::array<const Eigen::Vector3f*, Neighbours::kMax> found;
-  std::array<float, Neighbours::kMax + 1> sd_sentinel;
-  sd_sentinel[0] = -std::numeric_limits<float>::infinity();
-  float* const sd = sd_sentinel.data() + 1;
-  // Inserts (p, d2) after the entries not farther, keeping at most k (ties: first found first).
-  auto insert_sorted = [&](const Eigen::Vector3f* p, float d2) {
-    int i = std::min(out.count, k - 1);
-    if (out.count < k) ++out.count;
-    while (sd[i - 1] > d2) {
-      sd[i] = sd[i - 1];
-      found[i] = found[i - 1];
-      --i;
-    }
-    sd[i] = d2;
-    found[i] = p;
-  };
-  // Visits the cell of the key, given that its box distance is within the bound.
-  auto visit_key = [&](std::uint64_t key) {
-    if (!maybe_present(key)) return;
-    const CellRef* ref = index_.find(key);
-    if (ref == nullptr) return;
-    const Eigen::Vector3f* base = &pool_[static_cast<std::size_t>(ref->slot) * capacity_];
-    for (std::uint32_t i = 0; i < ref->count; ++i) {
-      const float d2 = (base[i] - qf).squaredNorm();
-      if (d2 < accept_below) {
-        insert_sorted(base + i, d2);
-        if (out.count == k) bound = accept_below = sd[k - 1];
-      }
-    }
-  };
-  auto visit = [&](int dx, int dy, int dz) { visit_key(VoxelKey::pack(*centre_cell + Eigen::Vector3i(dx, dy, dz))); };
-  // Ring 1's keys by addition: each packed field of the centre, c + 2^20 with |c| < 2^20 - 1
-  // (VoxelKey::coords), stays within 1..2^21 - 1 by one step either way, so no field carries
-  // into the next and the sum is the packed key of the neighbour.
-  const std::uint64_t centre_key = VoxelKey::pack(*centre_cell);
-  auto visit_ring_one = [&](const std::array<std::int8_t, 3>& d) {
-    const std::int64_t step = std::int64_t{d[0]} + (std::int64_t{d[1]} << 21) + (std::int64_t{d[2]} << 42);
-    visit_key(centre_key + static_cast<std::uint64_t>(step));
-  };
-
-  // The query's own cell and the 7 neighbours on its side of the cell centre first: they hold
-  // the nearest points, so the box test prunes most of the remaining ring-1 cells unlooked-up.
-  // Then the rest of ring 1 (the general ring loop's order; its slab and row tests only skip
-  // cells whose box test fails, the axis terms being non-negative).
   int side_index = 0;
   for (int i = 0; i < 3; ++i) side_index |= query[i] - lo[i] >= 0.5 * cell_size_ ? (1 << i) : 0;
-  const RingOneOrder& order = kRingOneOrders[side_index];
-  for (const auto& d : order.block) {
-    if (t0[d[0]] + t1[d[1]] + t2[d[2]] <= bound) visit_ring_one(d);
-  }
-  // Every other ring-1 cell lies across a face of the query's cell on the far side of its centre
-  // along some axis: none is within reach while all three far faces are out of it.
-  auto far_slab = [&](const double* t, int axis) { return t[(side_index >> axis) & 1 ? -1 : 1]; };
-  if (std::min({far_slab(t0, 0), far_slab(t1, 1), far_slab(t2, 2)}) <= bound) {
-    for (const auto& d : order.rest) {
+  const std::uint64_t centre_key = VoxelKey::pack(*centre_cell);
+
+  // The search, for a sorted list of the found (fusion/detail/sorted_lanes.hpp): its points by
+  // their index in pool_, ties in the order found, at most k of them within the bound.
+  auto search = [&](auto& found) {
+    double bound = max_d2;  // squared distance of the k-th found, or max_d2 until k are found
+    // Visits the cell of the key, given that its box distance is within the bound. The bound
+    // follows the list once per cell, where it is used.
+    auto visit_key = [&](std::uint64_t key) {
+      if (!maybe_present(key)) return;
+      const CellRef* ref = index_.find(key);
+      if (ref == nullptr) return;
+      const std::size_t first = static_cast<std::size_t>(ref->slot) * capacity_;
+      const Eigen::Vector3f* base = &pool_[first];
+      for (std::uint32_t i = 0; i < ref->count; ++i) {
+        found.offer((base[i] - qf).squaredNorm(), static_cast<std::int32_t>(first + i));
+      }
+      if (const float kth = found.distance(k - 1); kth < empty) bound = kth;  // k found
+    };
+    auto visit = [&](int dx, int dy, int dz) { visit_key(VoxelKey::pack(*centre_cell + Eigen::Vector3i(dx, dy, dz))); };
+    // Ring 1's keys by addition: each packed field of the centre, c + 2^20 with |c| < 2^20 - 1
+    // (VoxelKey::coords), stays within 1..2^21 - 1 by one step either way, so no field carries
+    // into the next and the sum is the packed key of the neighbour.
+    auto visit_ring_one = [&](const std::array<std::int8_t, 3>& d) {
+      const std::int64_t step = std::int64_t{d[0]} + (std::int64_t{d[1]} << 21) + (std::int64_t{d[2]} << 42);
+      visit_key(centre_key + static_cast<std::uint64_t>(step));
+    };
+
+    // The query's own cell and the 7 neighbours on its side of the cell centre first: they hold
+    // the nearest points, so the box test prunes most of the remaining ring-1 cells unlooked-up.
+    // Then the rest of ring 1 (the general ring loop's order; its slab and row tests only skip
+    // cells whose box test fails, the axis terms being non-negative).
+    const RingOneOrder& order = kRingOneOrders[side_index];
+    for (const auto& d : order.block) {
       if (t0[d[0]] + t1[d[1]] + t2[d[2]] <= bound) visit_ring_one(d);
     }
-  }
-  for (int s = 2;; ++s) {
-    const double ring_min = (s - 1) * cell_size_ + gap;
-    if (ring_min * ring_min > bound) break;
-    if (s == 2) {
-      for (int i = 0; i < 3; ++i) {
-        for (int o = 2; o <= kTabled; ++o) {
-          table[i][kTabled + o] = slab2(i, o);
-          table[i][kTabled - o] = slab2(i, -o);
+    // Every other ring-1 cell lies across a face of the query's cell on the far side of its centre
+    // along some axis: none is within reach while all three far faces are out of it.
+    auto far_slab = [&](const double* t, int axis) { return t[(side_index >> axis) & 1 ? -1 : 1]; };
+    if (std::min({far_slab(t0, 0), far_slab(t1, 1), far_slab(t2, 2)}) <= bound) {
+      for (const auto& d : order.rest) {
+        if (t0[d[0]] + t1[d[1]] + t2[d[2]] <= bound) visit_ring_one(d);
+      }
+    }
+    for (int s = 2;; ++s) {
+      const double ring_min = (s - 1) * cell_size_ + gap;
+      if (ring_min * ring_min > bound) break;
+      if (s == 2) {
+        for (int i = 0; i < 3; ++i) {
+          for (int o = 2; o <= kTabled; ++o) {
+            table[i][kTabled + o] = slab2(i, o);
+            table[i][kTabled - o] = slab2(i, -o);
+          }
+        }
+      }
+      for (int dx = -s; dx <= s; ++dx) {
+        if (ax(0, dx) > bound) continue;  // the whole slab is out of reach
+        for (int dy = -s; dy <= s; ++dy) {
+          if (ax(0, dx) + ax(1, dy) > bound) continue;  // the whole row is
+          const bool on_shell = std::abs(dx) == s || std::abs(dy) == s;
+          const int step = on_shell ? 1 : 2 * s;
+          for (int dz = -s; dz <= s; dz += step) {
+            if (ax(0, dx) + ax(1, dy) + ax(2, dz) <= bound) visit(dx, dy, dz);
+          }
         }
       }
     }
-    for (int dx = -s; dx <= s; ++dx) {
-      if (ax(0, dx) > bound) continue;  // the whole slab is out of reach
-      for (int dy = -s; dy <= s; ++dy) {
-        if (ax(0, dx) + ax(1, dy) > bound) continue;  // the whole row is
-        const bool on_shell = std::abs(dx) == s || std::abs(dy) == s;
-        const int step = on_shell ? 1 : 2 * s;
-        for (int dz = -s; dz <= s; dz += step) {
-          if (ax(0, dx) + ax(1, dy) + ax(2, dz) <= bound) visit(dx, dy, dz);
-        }
-      }
+    std::array<float, Neighbours::kMax> d;
+    std::array<std::int32_t, Neighbours::kMax> index;
+    found.store(d.data(), index.data());
+    int n = 0;
+    for (; n < k && d[n] < empty; ++n) {
+      out.points[n] = pool_[static_cast<std::size_t>(index[n])];
+      out.squared_distances[n] = d[n];
     }
+    out.count = n;
+  };
+  // In SSE2 lanes, a candidate without a branch (the plane fits' five and eight in two registers,
+  // the degeneracy test's wide sixteen in four).
+#if defined(__SSE2__)
+  if (k <= 4) {
+    voxel_map_detail::SortedLanes<1> found(empty);
+    search(found);
+  } else if (k <= 8) {
+    voxel_map_detail::SortedLanes<2> found(empty);
+    search(found);
+  } else {
+    voxel_map_detail::SortedLanes<4> found(empty);
+    search(found);
   }
-  for (int i = 0; i < out.count; ++i) {
-    out.points[i] = *found[i];
-    out.squared_distances[i] = sd[i];
-  }
+#else
+  voxel_map_detail::SortedList found(empty, k);
+  search(found);
+#endif
 }
 
 std::size_t VoxelMap::remove_outside(const Eigen::Vector3d& center, double half_extent) {
