@@ -120,11 +120,13 @@ void LidarPlaneModel::associate(const NavState& x) {
   const Eigen::Isometry3d T_sensor_world = (T_world_body * T_body_sensor_).inverse();
   for_each_neighbourhood(x, points_, map_, config_, [&](std::size_t i, const Neighbours& nb) {
     std::optional<PlaneFit>& f = fits_[i];
-    f = fit(nb, config_, scatter_min_planarity_);
-    if (f && config_.min_elevation_spread > 0.0 &&
-        elevation_spread(nb, T_sensor_world) < config_.min_elevation_spread) {
-      f.reset();  // one scan line seen edge-on (the header says why)
+    // One scan line seen edge-on (the header says why) gives no plane whatever the fit: tested
+    // first, it spares the fit's eigen-decomposition (half the neighbourhoods of the clear scene).
+    if (config_.min_elevation_spread > 0.0 && elevation_spread(nb, T_sensor_world) < config_.min_elevation_spread) {
+      f.reset();
+      return;
     }
+    f = fit(nb, config_, scatter_min_planarity_);
   });
   associated_at_ = x;
   associated_ = true;
