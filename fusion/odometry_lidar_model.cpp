@@ -113,6 +113,23 @@ double LidarPlaneModel::elevation_spread(const Neighbours& nb, const Eigen::Isom
   return (hi - lo) / std::sqrt(std::max(1.0 - mid * mid, 1e-12));
 }
 
+bool LidarPlaneModel::spans_elevation(const Neighbours& nb, const Eigen::Isometry3d& T_sensor_world,
+                                      double min_spread) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int k = 0; k < nb.count; ++k) {
+    const Eigen::Vector3d d = T_sensor_world * nb.points[k].cast<double>();
+    const double n = d.norm();
+    if (!(n > 0.0)) continue;
+    lo = std::min(lo, d.z() / n);
+    hi = std::max(hi, d.z() / n);
+    // The spread divides hi - lo by a cosine of at most 1, so it is no smaller (also rounded).
+    if (hi - lo >= min_spread) return true;
+  }
+  if (!(hi >= lo)) return 0.0 >= min_spread;
+  const double mid = 0.5 * (lo + hi);
+  return (hi - lo) / std::sqrt(std::max(1.0 - mid * mid, 1e-12)) >= min_spread;
+}
+
 void LidarPlaneModel::associate(const NavState& x) {
   Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
   T_world_body.linear() = x.R_world_body;
@@ -122,7 +139,7 @@ void LidarPlaneModel::associate(const NavState& x) {
     std::optional<PlaneFit>& f = fits_[i];
     // One scan line seen edge-on (the header says why) gives no plane whatever the fit: tested
     // first, it spares the fit's eigen-decomposition (half the neighbourhoods of the clear scene).
-    if (config_.min_elevation_spread > 0.0 && elevation_spread(nb, T_sensor_world) < config_.min_elevation_spread) {
+    if (config_.min_elevation_spread > 0.0 && !spans_elevation(nb, T_sensor_world, config_.min_elevation_spread)) {
       f.reset();
       return;
     }

@@ -94,6 +94,10 @@ class LidarPlaneModel : public MeasurementModel {
                                              int stride = 1);
   // Largest minus smallest elevation of the neighbours in the sensor frame (rad, to first order).
   static double elevation_spread(const Neighbours& neighbours, const Eigen::Isometry3d& T_sensor_world);
+  // elevation_spread(neighbours, T_sensor_world) >= min_spread, to the bit, stopping at the first
+  // neighbours that span min_spread (the spread is at least hi - lo).
+  static bool spans_elevation(const Neighbours& neighbours, const Eigen::Isometry3d& T_sensor_world,
+                              double min_spread);
   // The residual variance above for a point at p_world with ray direction u_world.
   static double variance(const PlaneFit& fit, const Eigen::Vector3d& p_world, const Eigen::Vector3d& u_world,
                          const PointToPlaneConfig& config, bool plane_uncertainty = true);

@@ -2,6 +2,7 @@
 // hysteresis, the radar scan-to-submap model (Jacobian against the generic tester, convergence on
 // a synthetic map), and the IMU history's trajectories.
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -172,6 +173,31 @@ TEST(LidarPlaneModel, ElevationSpreadOfNeighbours) {
   Eigen::Isometry3d T_sensor_world = Eigen::Isometry3d::Identity();
   T_sensor_world.translation() = -sensor;
   EXPECT_NEAR(LidarPlaneModel::elevation_spread(nb, T_sensor_world) * 180.0 / 3.14159265358979, 3.0, 0.01);
+}
+
+// The association's early-out form of the test gives the full spread's verdict on every
+// neighbourhood, at thresholds around the spread itself (ulps either side) and far from it.
+TEST(LidarPlaneModel, SpansElevationIsTheSpreadTest) {
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Isometry3d T_sensor_world = Eigen::Isometry3d::Identity();
+  T_sensor_world.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 0.1, 1.0).normalized()).toRotationMatrix();
+  T_sensor_world.translation() = Eigen::Vector3d(-3.0, 1.0, -0.7);
+  int spanning = 0;  // both verdicts are exercised
+  for (int trial = 0; trial < 4000; ++trial) {
+    Neighbours nb;
+    nb.count = trial % 9;
+    const Eigen::Vector3d centre(30.0 * u(gen), 30.0 * u(gen), 3.0 * u(gen));
+    const double size = trial % 3 == 0 ? 0.05 : 1.0;
+    for (int k = 0; k < nb.count; ++k) nb.points[k] = (centre + size * Eigen::Vector3d(u(gen), u(gen), u(gen))).cast<float>();
+    const double spread = LidarPlaneModel::elevation_spread(nb, T_sensor_world);
+    for (const double t : {spread, std::nextafter(spread, 0.0), std::nextafter(spread, 1.0), 0.5 * spread, 2.0 * spread,
+                           std::numbers::pi / 180.0}) {
+      ASSERT_EQ(LidarPlaneModel::spans_elevation(nb, T_sensor_world, t), spread >= t) << "trial " << trial << " t " << t;
+    }
+    spanning += LidarPlaneModel::spans_elevation(nb, T_sensor_world, 0.25 * spread);
+  }
+  EXPECT_GT(spanning, 500);
 }
 
 TEST(LidarPlaneModel, KeepsAWallSeenAlongSeveralRings) {
