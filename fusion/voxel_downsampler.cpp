@@ -1,8 +1,11 @@
 // The scan's voxel-centroid downsampler (declared in fusion/voxel_map.hpp beside the map whose
 // keys and hash it shares).
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "fusion/voxel_map.hpp"
 
@@ -23,23 +26,42 @@ void VoxelDownsampler::apply_points(std::span<const Point> in, std::vector<Eigen
   keys_.clear();
   moments_.clear();
   spreads_.clear();
+  // The leaf each ring's last return went to: a spinning LiDAR's ring meets the same leaf for
+  // several firings in a row (0.2 deg apart; 0.5 m leaves), so most returns skip the hash.
+  constexpr std::size_t kMemoRings = 128;
+  constexpr std::uint64_t kNoKey = ~std::uint64_t{0};  // VoxelKey::pack never gives it
+  std::array<std::uint64_t, kMemoRings> memo_key;
+  std::array<std::uint32_t, kMemoRings> memo_slot;
+  memo_key.fill(kNoKey);
   for (const Point& point : in) {
     const Eigen::Vector3d p = point_position(point);
     const auto leaf = VoxelKey::coords(p, inv_leaf_);
     if (!leaf) continue;
     const std::uint64_t key = VoxelKey::pack(*leaf);
-    auto [slot, inserted] = index_.insert(key, static_cast<std::uint32_t>(sums_.size()));
-    if (inserted) {
-      sums_.emplace_back(Eigen::Vector4d::Zero());
-      keys_.push_back(key);
-      if (track_spread_) {
-        moments_.emplace_back(Eigen::Matrix<double, 9, 1>::Zero());
-        moments_.back().head<3>() = p;
+    std::uint32_t slot;
+    std::size_t ring = kMemoRings;
+    if constexpr (std::is_same_v<Point, sensors::LidarPoint>) ring = point.ring;
+    if (ring < kMemoRings && memo_key[ring] == key) {
+      slot = memo_slot[ring];
+    } else {
+      auto [found, inserted] = index_.insert(key, static_cast<std::uint32_t>(sums_.size()));
+      slot = *found;
+      if (inserted) {
+        sums_.emplace_back(Eigen::Vector4d::Zero());
+        keys_.push_back(key);
+        if (track_spread_) {
+          moments_.emplace_back(Eigen::Matrix<double, 9, 1>::Zero());
+          moments_.back().head<3>() = p;
+        }
+      }
+      if (ring < kMemoRings) {
+        memo_key[ring] = key;
+        memo_slot[ring] = slot;
       }
     }
-    sums_[*slot] += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+    sums_[slot] += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
     if (track_spread_) {
-      Eigen::Matrix<double, 9, 1>& m = moments_[*slot];
+      Eigen::Matrix<double, 9, 1>& m = moments_[slot];
       const Eigen::Vector3d d = p - m.head<3>();
       m(3) += d.x() * d.x();
       m(4) += d.x() * d.y();
