@@ -97,37 +97,44 @@ void LidarPlaneModel::set_scan(std::span<const Eigen::Vector3d> points_sensor,
   normal_scatter_.setZero();
 }
 
-double LidarPlaneModel::elevation_spread(const Neighbours& nb, const Eigen::Isometry3d& T_sensor_world) {
-  // On the sines (one square root a neighbour, no atan2 in the per-point path): an elevation
-  // spread de is a sine spread cos(e) de to first order.
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (int k = 0; k < nb.count; ++k) {
+namespace {
+
+// The lowest and highest sine of elevation of the neighbours seen from the sensor (one square root
+// a neighbour, no atan2 in the per-point path), stopping once they span stop_at.
+struct SineRange {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+};
+SineRange sine_range(const Neighbours& nb, const Eigen::Isometry3d& T_sensor_world, double stop_at) {
+  SineRange r;
+  for (int k = 0; k < nb.count && !(r.hi - r.lo >= stop_at); ++k) {
     const Eigen::Vector3d d = T_sensor_world * nb.points[k].cast<double>();
     const double n = d.norm();
     if (!(n > 0.0)) continue;
-    lo = std::min(lo, d.z() / n);
-    hi = std::max(hi, d.z() / n);
+    r.lo = std::min(r.lo, d.z() / n);
+    r.hi = std::max(r.hi, d.z() / n);
   }
-  if (!(hi >= lo)) return 0.0;
-  const double mid = 0.5 * (lo + hi);
-  return (hi - lo) / std::sqrt(std::max(1.0 - mid * mid, 1e-12));
+  return r;
+}
+
+// An elevation spread de is a sine spread cos(e) de to first order.
+double spread_of(const SineRange& r) {
+  if (!(r.hi >= r.lo)) return 0.0;
+  const double mid = 0.5 * (r.lo + r.hi);
+  return (r.hi - r.lo) / std::sqrt(std::max(1.0 - mid * mid, 1e-12));
+}
+
+}  // namespace
+
+double LidarPlaneModel::elevation_spread(const Neighbours& nb, const Eigen::Isometry3d& T_sensor_world) {
+  return spread_of(sine_range(nb, T_sensor_world, std::numeric_limits<double>::infinity()));
 }
 
 bool LidarPlaneModel::spans_elevation(const Neighbours& nb, const Eigen::Isometry3d& T_sensor_world,
                                       double min_spread) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (int k = 0; k < nb.count; ++k) {
-    const Eigen::Vector3d d = T_sensor_world * nb.points[k].cast<double>();
-    const double n = d.norm();
-    if (!(n > 0.0)) continue;
-    lo = std::min(lo, d.z() / n);
-    hi = std::max(hi, d.z() / n);
-    // The spread divides hi - lo by a cosine of at most 1, so it is no smaller (also rounded).
-    if (hi - lo >= min_spread) return true;
-  }
-  if (!(hi >= lo)) return 0.0 >= min_spread;
-  const double mid = 0.5 * (lo + hi);
-  return (hi - lo) / std::sqrt(std::max(1.0 - mid * mid, 1e-12)) >= min_spread;
+  // The spread divides hi - lo by a cosine of at most 1, so it is no smaller (also rounded).
+  const SineRange r = sine_range(nb, T_sensor_world, min_spread);
+  return r.hi - r.lo >= min_spread || spread_of(r) >= min_spread;
 }
 
 void LidarPlaneModel::associate(const NavState& x) {
