@@ -71,6 +71,7 @@ VoxelMap::VoxelMap(const VoxelMapConfig& config) : config_(config) {
     throw std::invalid_argument("VoxelMap: local_half_extent must be positive and region_update_distance >= 0.");
   }
   n_ = config.leaves_per_cell;
+  n_shift_ = std::has_single_bit(static_cast<unsigned>(n_)) ? std::countr_zero(static_cast<unsigned>(n_)) : -1;
   capacity_ = n_ * n_ * n_;
   cell_size_ = config.leaf_size * n_;
   inv_cell_size_ = 1.0 / cell_size_;
@@ -124,7 +125,11 @@ void VoxelMap::release_cell(std::uint32_t slot) {
 bool VoxelMap::insert_point(const Eigen::Vector3d& p) {
   const auto leaf = VoxelKey::coords(p, inv_leaf_size_);
   if (!leaf) return false;
-  const Eigen::Vector3i cell_coords(floor_div(leaf->x(), n_), floor_div(leaf->y(), n_), floor_div(leaf->z(), n_));
+  // The floor of leaf / n: an arithmetic shift for the power-of-two cells (three integer divisions
+  // were a tenth of an insertion).
+  const Eigen::Vector3i cell_coords =
+      n_shift_ >= 0 ? Eigen::Vector3i(leaf->x() >> n_shift_, leaf->y() >> n_shift_, leaf->z() >> n_shift_)
+                    : Eigen::Vector3i(floor_div(leaf->x(), n_), floor_div(leaf->y(), n_), floor_div(leaf->z(), n_));
   const Eigen::Vector3i local = *leaf - cell_coords * n_;
   const int leaf_index = local.x() + n_ * (local.y() + n_ * local.z());
   const std::uint64_t key = VoxelKey::pack(cell_coords);

@@ -88,6 +88,7 @@ class VoxelMap {
   double inv_cell_size_ = 1.0;
   double inv_leaf_size_ = 2.0;
   int n_ = 2;          // leaves per cell edge
+  int n_shift_ = 1;    // log2(n_) when n_ is a power of two (a leaf's cell by a shift), else -1
   int capacity_ = 8;   // leaves per cell
   FlatHashMap<CellRef> index_;  // cell key -> slot and point count
   std::vector<Cell> cells_;
