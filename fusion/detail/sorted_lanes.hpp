@@ -4,9 +4,9 @@
 // end's largest source of branch mispredictions: about half of a query's 28 candidates are taken,
 // unpredictably, and each taken one shifted the list by a data-dependent count.
 //
-// Four (distance, index) lanes a register, ascending, unfilled ones at `empty` (the acceptance bound the
-// search starts with). A candidate enters before the first lane farther than it: lanes are
-// shifted up from there, the last one falls off. So the first k lanes are always the k nearest
+// Four (distance, index) lanes a register, ascending, unfilled ones at `empty` (the acceptance
+// bound the search starts with). A candidate enters before the first lane farther than it: lanes
+// are shifted up from there, the last one falls off. So the first k lanes are always the k nearest
 // offered so far, ties in the order offered, and a candidate at or beyond lane k - 1 changes none
 // of them: the same list and the same k-th distance as the scalar sorted insertion.
 #include <algorithm>
