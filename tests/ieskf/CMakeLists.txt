@@ -17,7 +17,7 @@ afrlio_add_test(NAME test_ieskf_update
   LIBS afrlio_fusion afrlio_ieskf_test_support)
 
 afrlio_add_test(NAME test_ieskf_voxel_map
-  SOURCES test_voxel_map.cpp
+  SOURCES test_voxel_map.cpp test_voxel_map_knn.cpp
   LIBS afrlio_fusion afrlio_ieskf_test_support)
 
 afrlio_add_test(NAME test_ieskf_degeneracy_evidence
