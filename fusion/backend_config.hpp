@@ -107,6 +107,12 @@ struct GateConfig {
   // Recovery: this many consecutive fixes that fail the test (not normal) but agree with each other
   // (chain test against the previous fix at most t_max) mean the reference itself is wrong (or the
   // odometry drifted beyond its covariance): the newest one becomes the reference, on probation.
+  // A trade the gate cannot avoid, since a street canyon's NLOS fixes also agree with each other
+  // (measured session 16, adaptive, with recovery disabled against enabled): traffic's canyon is
+  // taken after 25 fixes, APE 0.128 m against 0.066 m without recovery (GPS off 0.065 m);
+  // campus_static's first fixes are NLOS-biased and become the alignment, and recovery is what
+  // lets the inliers back later: acceptance 0.39 against 0.02 (APE 0.005 m either way). It never
+  // fires on tunnel_gnss_long (seeds 15-19 bit for bit the same).
   int recovery_fixes = 25;
   // Heading uncertainty of the fused frame: from the geometry of the reference fixes over the last
   // `heading_window_m` of travel, never below the floor.
