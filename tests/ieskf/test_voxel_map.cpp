@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <tuple>
 #include <vector>
@@ -347,6 +348,42 @@ TEST(VoxelDownsampler, LeafSpreadIsTheLeafsCovariance) {
   VoxelDownsampler plain(0.5);
   plain.apply(pts, out);
   EXPECT_THROW(plain.spread(0), std::logic_error);
+}
+
+// A scan's returns go through a per-ring memo of the last leaf (voxel_downsampler.cpp); the same
+// points as plain vectors take the hash alone. Rings interleave, revisit a leaf after another one,
+// lie beyond the memo (ring 200, 65535) and carry non-finite returns: the outputs, their order,
+// counts and spreads must be the same to the bit.
+TEST(VoxelDownsampler, RingMemoGivesTheHashesAnswer) {
+  sensors::Rng rng(17);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  std::uniform_int_distribution<int> pick_ring(0, 5);
+  const std::uint16_t rings[] = {0, 1, 15, 127, 200, 65535};
+  std::vector<sensors::LidarPoint> scan;
+  for (int i = 0; i < 20000; ++i) {
+    sensors::LidarPoint p;
+    // Runs of returns near one spot (a ring meeting the same leaf), then a jump elsewhere.
+    const double cx = (i / 7) % 3, cy = (i / 21) % 2;
+    p.x = static_cast<float>(cx + 0.3 * u(rng));
+    p.y = static_cast<float>(cy + 0.3 * u(rng));
+    p.z = static_cast<float>(0.3 * u(rng));
+    p.ring = rings[pick_ring(rng)];
+    if (i % 997 == 0) p.x = std::numeric_limits<float>::quiet_NaN();
+    scan.push_back(p);
+  }
+  std::vector<Eigen::Vector3d> plain;
+  for (const auto& p : scan) plain.emplace_back(p.x, p.y, p.z);
+  VoxelDownsampler memo(0.25, /*track_spread=*/true), hash(0.25, /*track_spread=*/true);
+  std::vector<Eigen::Vector3d> out_memo, out_hash;
+  memo.apply(std::span<const sensors::LidarPoint>(scan), out_memo);
+  hash.apply(std::span<const Eigen::Vector3d>(plain), out_hash);
+  ASSERT_GT(out_hash.size(), 100u);
+  ASSERT_EQ(out_memo, out_hash);  // same leaves, same order, same sums
+  for (std::size_t i = 0; i < out_hash.size(); ++i) {
+    EXPECT_EQ(memo.spread(i).count, hash.spread(i).count) << i;
+    EXPECT_EQ(memo.spread(i).covariance, hash.spread(i).covariance) << i;
+    EXPECT_EQ(memo.count_at(out_memo[i]), hash.count_at(out_hash[i])) << i;
+  }
 }
 
 }  // namespace
